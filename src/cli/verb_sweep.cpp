@@ -5,8 +5,11 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
+
+#include <unistd.h>
 
 #ifdef NECKVAL_HAVE_MPI
 #include <mpi.h>
@@ -56,7 +59,7 @@ void addSweepVerb(CLI::App& app) {
     cmd->callback([=] {
         // SIGINT/SIGTERM: exit with a message; the outputs are written only
         // at the end, each atomically (io/interrupt.h).
-        const InterruptGuard interrupts(*out);
+        const InterruptGuard interrupts(*out, "sweep", "sweep.csv");
         int rank = 0, size = 1;
 #ifdef NECKVAL_HAVE_MPI
         if (*mpi) {
@@ -143,20 +146,38 @@ void addSweepVerb(CLI::App& app) {
 #endif
         }
         fs::create_directories(*out);
+        {
+            const SwapLock cleaning(*out);
+            for (const auto& line : cleanStaleStaging(*out)) std::cerr << "neckval: " << line << "\n";
+        }
         const std::string csvPath = (fs::path(*out) / "sweep.csv").string();
-        writeFileAtomic(csvPath, formatSweepCsv(cs, v, plan, names, rows));
+        {
+            // An interrupt waits until the table is in place (io/interrupt.h).
+            const std::lock_guard<std::mutex> writing(reportMutex());
+            writeFileAtomic(csvPath, formatSweepCsv(cs, v, plan, names, rows));
+            markReportSwapped();
+        }
         int failed = 0;
         for (const auto& r : rows) failed += !r.ok;
         if (!*noPlot) {
-            const std::string gp = (fs::path(*out) / "sweep.gp").string();
-            writeFileAtomic(gp, sweepGnuplotScript(plan, names, csvPath, (fs::path(*out) / "sweep.png").string()));
-            const std::string cmdline = "gnuplot \"" + gp + "\" 2>&1";
+            // gnuplot draws into sweep.png.tmp.<pid>, renamed when it succeeds:
+            // an interrupted or failed plot leaves no half-drawn sweep.png.
+            const std::string pid = std::to_string(::getpid());
+            const std::string png = (fs::path(*out) / "sweep.png").string(), pngTmp = png + ".tmp." + pid;
+            const std::string gp = (fs::path(*out) / "sweep.gp").string(), gpTmp = gp + ".run.tmp." + pid;
+            writeFileAtomic(gp, sweepGnuplotScript(plan, names, csvPath, png));
+            std::ofstream(gpTmp, std::ios::binary | std::ios::trunc) << sweepGnuplotScript(plan, names, csvPath, pngTmp);
+            const std::string cmdline = "gnuplot \"" + gpTmp + "\" 2>&1";
+            std::error_code ec;
             if (FILE* p = popen(cmdline.c_str(), "r")) {
                 char line[512];
                 std::string msg;
                 while (std::fgets(line, sizeof line, p)) msg += line;
                 if (pclose(p) != 0) std::cerr << "neckval sweep: gnuplot failed (table written): " << msg;
+                else fs::rename(pngTmp, png, ec);
             }
+            fs::remove(gpTmp, ec);
+            fs::remove(pngTmp, ec);
         }
         const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fprintf(stderr, "neckval sweep: %zu samples (%d failed) in %.2f s -> %s\n", total, failed, el,

@@ -6,17 +6,21 @@
 //  - InterruptGuard (installed by `neckval run` and `sweep`): SIGINT/SIGTERM
 //    are blocked in every thread and taken by one waiter thread, which
 //    waits until no swap is in progress (reportMutex()), removes
-//    DIR.partial.<pid>, prints "interrupted: previous report in DIR left
-//    intact" (or that the new report was already complete) and exits with
-//    128 + the signal number. A report writer checks interruptRequested()
-//    between files and abandons its staging folder.
+//    DIR.partial.<pid> and DIR/*.tmp.<pid>, prints "interrupted: previous
+//    report in DIR left intact" (or that the new one was already complete;
+//    "sweep" and DIR/sweep.csv for a sweep) and exits with 128 + the signal
+//    number. A report writer checks interruptRequested() between files and
+//    abandons its staging folder.
 //  - SwapLock: an advisory flock(2) on the folder that holds DIR, held for
 //    the few renames of the swap, so two runs into the same DIR swap one
 //    after the other and DIR is always one complete report (the last one).
+//  - cleanStaleStaging: what a SIGKILLed run left beside DIR is removed by
+//    the next writer, but only for processes that no longer run.
 #pragma once
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace neckval {
 
@@ -40,10 +44,21 @@ void markReportSwapped();
 // DIR.partial.<pid> for the absolute, normalised DIR.
 std::string reportStagingPath(const std::string& dir);
 
+// Removes DIR.partial.<pid> folders and DIR/*.tmp.<pid> files of processes
+// that no longer run (SIGKILL, power loss), and DIR.old.<pid>: removed if
+// DIR exists, else renamed back to DIR (the process died between the
+// swap's two renames, DIR.old is the previous report). A live process's
+// folders (a concurrent run) are left alone. Call under SwapLock(DIR).
+// Returns one line per action, for the user.
+std::vector<std::string> cleanStaleStaging(const std::string& dir);
+
 class InterruptGuard {
 public:
     // Call before any worker thread is started (they inherit the mask).
-    explicit InterruptGuard(const std::string& out_dir);
+    // `what` names the output in the messages; DIR/`marker` exists when DIR
+    // holds a complete one (a report's index.html, a sweep's sweep.csv).
+    explicit InterruptGuard(const std::string& out_dir, const std::string& what = "report",
+                            const std::string& marker = "index.html");
     ~InterruptGuard();
     InterruptGuard(const InterruptGuard&) = delete;
     InterruptGuard& operator=(const InterruptGuard&) = delete;

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 
 #include "io/atomic_file.h"
@@ -608,6 +609,10 @@ void writeReport(const std::vector<CaseResult>& results, const std::string& dir,
     std::lock_guard<std::mutex> writing(reportMutex());
     try {
         throwIfInterrupted();
+        if (fs::is_directory(target.parent_path(), ex)) {
+            const SwapLock cleaning(target.string());
+            for (const auto& line : cleanStaleStaging(target.string())) std::cerr << "neckval: " << line << "\n";
+        }
         fs::remove_all(staging);
         fs::create_directories(staging);
         summary.cases.clear();

@@ -2,7 +2,9 @@
 // halfway (during the simulations, or while it writes the report) leaves
 // the previous report byte-identical and readable, no staging folder, says
 // "interrupted: previous report in DIR left intact" and exits 128 + signal;
-// two runs into the same --out at once end with one complete report.
+// two runs into the same --out at once end with one complete report; what
+// a SIGKILLed run left is cleaned by the next run (a live run's is not);
+// an interrupted sweep keeps the previous sweep table and says so.
 #include "cli_harness.h"
 
 #include <gtest/gtest.h>
@@ -43,21 +45,23 @@ protected:
         previous_ = snapshot(tree_.root() / "report");
         ASSERT_FALSE(previous_.empty());
     }
-    // Starts a full run, waits for `when` on its stderr, sends `sig`.
-    void interruptAt(const std::string& when, int sig) {
+    // Starts a full run, waits for `when` on its stderr, sends `sig`;
+    // returns the run's stderr.
+    std::string interruptAt(const std::string& when, int sig) {
         const Child c = spawnNeckval({"run", "cases/biosid-lateral-hnp", "--out", "report", "--jobs", "2"},
                                      tree_.root(), "interrupted");
         const bool reached = waitForText(c.err, when, 120);
         ::kill(c.pid, sig);
         const int code = waitChild(c);
         const std::string err = readText(c.err);
-        ASSERT_TRUE(reached) << "never saw '" << when << "':\n" << err;
+        EXPECT_TRUE(reached) << "never saw '" << when << "':\n" << err;
         EXPECT_EQ(code, 128 + sig) << err;
         const std::string msg = "interrupted: previous report in " + (tree_.root() / "report").string() + " left intact";
         EXPECT_NE(err.find(msg), std::string::npos) << err;
         EXPECT_TRUE(snapshot(tree_.root() / "report") == previous_) << "the previous report changed";
         EXPECT_TRUE(leftovers(tree_.root()).empty()) << leftovers(tree_.root()).front();
         expectReadableReport(tree_.root() / "report");
+        return err;
     }
     ScratchTree tree_{"interrupt"};
     fs::path caseDir_;
@@ -79,6 +83,78 @@ TEST_F(Interrupt, SigintDuringTheSimulations) {
 
 TEST_F(Interrupt, SigtermWhileTheReportIsWritten) {
     interruptAt("writing report for", SIGTERM);
+}
+
+// A pid that no process has any more: a child that has exited and been reaped.
+pid_t deadPid() {
+    const pid_t pid = ::fork();
+    if (pid == 0) ::_exit(0);
+    ::waitpid(pid, nullptr, 0);
+    return pid;
+}
+
+TEST_F(Interrupt, SigkillLeavesStagingThatTheNextRunRemoves) {
+    const Child c = spawnNeckval({"run", "cases/biosid-lateral-hnp", "--out", "report", "--jobs", "2"},
+                                 tree_.root(), "killed");
+    ASSERT_TRUE(waitForText(c.err, "writing report for", 120)) << readText(c.err);
+    ::kill(c.pid, SIGKILL);
+    ASSERT_EQ(waitChild(c), 128 + SIGKILL);
+    const fs::path stale = tree_.root() / ("report.partial." + std::to_string(c.pid));
+    ASSERT_TRUE(fs::is_directory(stale)) << "SIGKILL left no staging folder to clean";
+    EXPECT_TRUE(snapshot(tree_.root() / "report") == previous_) << "the previous report changed";
+    // A concurrent run's staging: this test process is alive.
+    const fs::path live = tree_.root() / ("report.partial." + std::to_string(::getpid()));
+    fs::create_directories(live);
+    writeText(live / "index.html", "being written");
+
+    const CliResult r = runNeckval({"run", "cases/biosid-lateral-hnp", "--variant", "sim2", "--out", "report"},
+                                   tree_.root(), "next");
+    EXPECT_EQ(r.code, 0) << r.err;
+    const std::string msg = "neckval: removed stale staging folder " + stale.string() + " (left by process " +
+                            std::to_string(c.pid) + ", which no longer runs)";
+    EXPECT_NE(r.err.find(msg), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(live.string()), std::string::npos) << r.err;
+    EXPECT_EQ(leftovers(tree_.root()), std::vector<std::string>{live.filename().string()});
+    EXPECT_EQ(readText(live / "index.html"), "being written");
+    expectReadableReport(tree_.root() / "report");
+}
+
+TEST_F(Interrupt, SwapCutByDeathRestoresThePreviousReport) {
+    // Killed between the swap's two renames: DIR is gone, DIR.old.<pid> is
+    // the previous report. The next run puts it back before it writes; an
+    // interrupt of that run then leaves exactly the previous report.
+    const pid_t dead = deadPid();
+    const fs::path old = tree_.root() / ("report.old." + std::to_string(dead));
+    fs::rename(tree_.root() / "report", old);
+    const std::string err = interruptAt("writing report for", SIGTERM);
+    EXPECT_NE(err.find("neckval: restored the previous report " + (tree_.root() / "report").string() + " from " +
+                       old.string() + " (left by process " + std::to_string(dead) + ", which no longer runs)"),
+              std::string::npos)
+        << err;
+}
+
+TEST_F(Interrupt, SigintDuringASweepKeepsThePreviousSweep) {
+    const std::vector<std::string> sweep{"sweep", "cases/biosid-lateral-hnp", "--variant", "sim2", "--out", "sw",
+                                         "--no-plot", "--jobs", "2"};
+    auto args = sweep;
+    args.insert(args.end(), {"--param", "HN.kl1=2:3:2 N m/deg"});
+    const CliResult first = runNeckval(args, tree_.root(), "sweep1");
+    ASSERT_EQ(first.code, 0) << first.err;
+    const auto before = snapshot(tree_.root() / "sw");
+    ASSERT_TRUE(before.count("sweep.csv"));
+
+    args = sweep;
+    args.insert(args.end(), {"--param", "HN.kl1=2:3:40 N m/deg"});
+    const Child c = spawnNeckval(args, tree_.root(), "sweep2");
+    const bool reached = waitForText(c.err, "samples on rank 0", 300);
+    ::kill(c.pid, SIGINT);
+    const int code = waitChild(c);
+    const std::string err = readText(c.err);
+    ASSERT_TRUE(reached) << err;
+    EXPECT_EQ(code, 128 + SIGINT) << err;
+    const std::string msg = "interrupted: previous sweep in " + (tree_.root() / "sw").string() + " left intact";
+    EXPECT_NE(err.find(msg), std::string::npos) << err;
+    EXPECT_TRUE(snapshot(tree_.root() / "sw") == before) << "the previous sweep changed";
 }
 
 TEST_F(Interrupt, TwoConcurrentRunsGiveOneCompleteReport) {
