@@ -5,6 +5,7 @@ from the measured files in data/ (copied unchanged from
 
 Writes (all derived from measured data; every file says how in '#' lines):
   input/t1_accel_mean.csv     mean of the 5 runs' T1 x (and z) acceleration
+  input/t1_rot_mean.csv       mean of the 5 runs' T1 rotation and its angular acceleration
   reference/mean.csv          pointwise mean of the 5 runs, one column per channel
   reference/runs/<id>.csv     each run, the same columns
   reference/corridor_sd.csv   <channel>_lower/_upper = mean -/+ 1 sample SD (n-1)
@@ -87,6 +88,44 @@ def neck_rotation(dx_mm, dz_mm, head_rot_deg):
     return out
 
 
+def cfc_filter(x, cfc, dt):
+    """SAE J211-1 CFC filter: 2-pole Butterworth run forward and backward."""
+    wd = 2 * math.pi * cfc * 2.0775
+    wa = math.sin(wd * dt / 2) / math.cos(wd * dt / 2)
+    den = 1 + math.sqrt(2) * wa + wa * wa
+    a0 = wa * wa / den
+    b1 = -2 * (wa * wa - 1) / den
+    b2 = (-1 + math.sqrt(2) * wa - wa * wa) / den
+
+    def one(u):
+        y = list(u)
+        for i in range(2, len(u)):
+            y[i] = a0 * (u[i] + 2 * u[i - 1] + u[i - 2]) + b1 * y[i - 1] + b2 * y[i - 2]
+        return y
+    return one(one(x)[::-1])[::-1]
+
+
+def angular_acceleration(rot_deg, cfc=60, pad=200):
+    """Second central difference of the CFC-filtered rotation [rad/s^2].
+    Padded with rest before t = 0 and an odd reflection after the end (no
+    step for the filter there)."""
+    th = [math.radians(v) for v in rot_deg]
+    ext = [0.0] * pad + th + [2 * th[-1] - th[-1 - k] for k in range(1, pad + 1)]
+    f = cfc_filter(ext, cfc, DT)[pad:pad + len(th)]
+    al = [0.0] + [(f[i + 1] - 2 * f[i] + f[i - 1]) / DT ** 2 for i in range(1, len(f) - 1)]
+    return al + [al[-1]]
+
+
+def integrate_exact(al):
+    """Angle from rest for an acceleration linear between samples (as the
+    simulation's drive integrates it)."""
+    w, q = 0.0, [0.0]
+    for i in range(1, len(al)):
+        q.append(q[-1] + DT * w + DT * DT * (2 * al[i - 1] + al[i]) / 6)
+        w += 0.5 * DT * (al[i] + al[i - 1])
+    return q
+
+
 def write(path, comments, t_ms, cols):
     with open(path, "w") as f:
         for c in comments:
@@ -140,6 +179,23 @@ def main():
            "t1_accel_z is kept for information only: it holds instrumentation spikes (+/-100 g) and is "
            "NOT applied (as in seed 002)."],
           t, [("t1_accel_x", "g", mean("t1_xaccel")), ("t1_accel_z", "g", mean("t1_zaccel"))])
+
+    # T1 rotation (flexion positive, about lab y): mean of the five runs and
+    # the angular acceleration that reproduces it (for the diagnosis effect
+    # base_rotation; seed 002 does not apply it).
+    rot = mean("t1_yrotdisp")
+    alpha = angular_acceleration(rot)
+    back = integrate_exact(alpha)
+    err = max(abs(math.degrees(back[i]) - rot[i]) for i in range(n))
+    write(os.path.join(HERE, "input", "t1_rot_mean.csv"),
+          ["DERIVED from measured data: pointwise mean of the T1 rotation about y of the 5 NBDL runs "
+           "LX1635-LX1639 (data/t1_yrotdisp.csv; positive = flexion, forward), made by make_reference.py.",
+           "t1_angaccel_y: second central difference of t1_rot_y after a CFC 60 filter (SAE J211-1); "
+           "its exact double integral reproduces t1_rot_y within %.3f deg over 0-%g ms." % (err, t[-1]),
+           "Not applied by the case's own simulation (seed 002 neglects it): the diagnosis effect "
+           "base_rotation applies it to the base about the T1 origin."],
+          t, [("t1_rot_y", "deg", rot), ("t1_angaccel_y", "rad/s^2", alpha)])
+    print("T1 rotation: mean peak %.1f deg; int2(alpha) within %.3f deg" % (max(rot), err))
 
     # ---- reference channels per run
     def channels(k):

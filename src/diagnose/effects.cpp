@@ -118,6 +118,10 @@ const std::vector<EffectInfo>& getEffectCatalog() {
         {"upper_joint_compliance", "the head-neck joint is more compliant than modelled",
          "the upper joint (C0-C1, occipital condyles) is softer than its data set (seed 002: too little head lag)",
          "[diagnosis] upper_joint, or a body named head on a joint with a law"},
+        {"base_rotation", "the measured torso (T1) rotation applied to the base",
+         "the torso pitched forward during the test (measured on T1), which a base that only translates does not "
+         "(seed 002: 'considerable rotation of T1 ... was not taken into account')",
+         "[diagnosis] base_rotation (a measured base angular acceleration) and a translational input"},
     };
     return c;
 }
@@ -160,6 +164,26 @@ std::string upperJoint(const CaseSpec& cs, const ModelSpec& m) {
         if (b.name == cs.diagnosis.head_body && (lawAt(m, b.joint_name) || isElement6(m, b.joint_name)))
             return b.joint_name;
     return "";
+}
+// The base body and the base_rotation pivot in its frame: the base's own
+// origin, or the rest origin of a body welded to it. "" if neither.
+std::string basePivot(const CaseSpec& cs, const ModelSpec& m, std::vector<double>* pivot) {
+    if (m.bodies.empty()) return "";
+    const BodySpec& base = m.bodies.front();
+    const std::string& pb = cs.diagnosis.base_rotation_pivot;
+    std::vector<double> p = {0, 0, 0};
+    if (pb != base.name) {
+        const BodySpec* b = nullptr;
+        for (const auto& x : m.bodies)
+            if (x.name == pb) b = &x;
+        if (!b || b->parent != base.name || b->joint != "weld") return "";
+        const auto& pp = m.params.at(pb + ".p_parent").value;
+        const auto& pc = m.params.at(pb + ".p_child").value;
+        if (pc[0] != 0 || pc[1] != 0 || pc[2] != 0) return "";  // would need its rest rotation
+        p = pp;
+    }
+    if (pivot) *pivot = p;
+    return base.name;
 }
 }  // namespace
 
@@ -233,6 +257,11 @@ std::vector<EffectParam> findEffectParams(const std::string& id, const CaseSpec&
         const std::string j = upperJoint(cs, base);
         if (j.empty() || paramsOf(base, {j}, true).empty()) why = "no upper (head) joint with a stiffness";
         p = {{"factor", "1", "upper joint stiffness / modelled", 0.05, 0.95, true, 0.5}};
+    } else if (id == "base_rotation") {
+        // A switch: the measured rotation as it is, nothing fitted.
+        if (cs.diagnosis.base_rotation_accel.empty()) why = "the case declares no [diagnosis] base_rotation";
+        else if (cs.input.kind != "translational") why = "needs a translational input (the slide then the pitch)";
+        else if (basePivot(cs, base, nullptr).empty()) why = "pivot must be the base or a body welded to it";
     }
     if (why_not) *why_not = why;
     return p;
@@ -327,6 +356,20 @@ EffectedModel applyEffect(const std::string& id, const std::vector<double>& v, c
     } else if (id == "upper_joint_compliance") {
         const std::string j = upperJoint(cs, base);
         for (const auto& p : paramsOf(base, {j}, true)) m.setParam(p, value(base, p) * v.at(0), {"derived", why});
+    } else if (id == "base_rotation") {
+        std::vector<double> pivot;
+        const std::string b = basePivot(cs, base, &pivot);
+        Param acc;
+        acc.value = {0.0};
+        acc.unit = acc.si_unit = "rad/s^2";
+        acc.origin = {"derived", why + ": " + cs.diagnosis.base_rotation_source};
+        acc.of_time = TimeFunction{"piecewise", 0, 0, 1, cs.diagnosis.base_rotation_t, cs.diagnosis.base_rotation_accel};
+        m.params[b + ".rotation_accel_y"] = acc;
+        Param pv;
+        pv.value = pivot;
+        pv.unit = pv.si_unit = "m";
+        pv.origin = {"derived", why + ": origin of " + cs.diagnosis.base_rotation_pivot + " in " + b + "'s frame"};
+        m.params[b + ".rotation_pivot"] = pv;
     } else {
         findEffect(id);
     }

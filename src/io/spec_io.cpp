@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include "io/csv.h"
 #include "io/param_range.h"
 #include "io/units.h"
 #include "model/force_laws.h"
@@ -520,7 +521,7 @@ std::vector<std::string> splitList(const std::string& s) {
 // [diagnosis]: free parameters and what the effects act on (docs/case-format.md).
 void readDiagnosis(const Tbl& d, CaseSpec& cs) {
     d.allowOnly({"free", "joints", "upper_joint", "head_body", "noise_db", "axial_compliance_variant",
-                 "axial_compliance_free", "stiffness_params", "damping_params"});
+                 "axial_compliance_free", "stiffness_params", "damping_params", "base_rotation"});
     for (const char* key : {"stiffness_params", "damping_params"}) {
         auto& list = std::string(key) == "stiffness_params" ? cs.diagnosis.stiffness_params : cs.diagnosis.damping_params;
         list = splitList(d.str(key, false));
@@ -544,6 +545,27 @@ void readDiagnosis(const Tbl& d, CaseSpec& cs) {
         } catch (const std::invalid_argument& e) {
             d.fail("axial_compliance_variant", e.what());
         }
+    }
+    if (d.has("base_rotation")) {
+        const Tbl brt = d.sub("base_rotation");
+        const Tbl* br = &brt;
+        br->allowOnly({"file", "column", "pivot"});
+        const std::string path = (fs::path(cs.dir) / br->str("file")).lexically_normal().string();
+        const CsvTable t = readCsv(path);
+        const CsvColumn& a = t.column(br->str("column"));
+        try {
+            parseUnitExpecting(a.unit.text, "rad/s^2");
+        } catch (const std::invalid_argument& e) {
+            br->fail("column", e.what());
+        }
+        ds.base_rotation_t = t.time();
+        ds.base_rotation_accel = a.values;
+        ds.base_rotation_pivot = br->str("pivot");
+        ds.base_rotation_source = br->str("file") + ", column " + a.name;
+        const BodySpec* pb = nullptr;
+        for (const auto& b : cs.model.bodies)
+            if (b.name == ds.base_rotation_pivot) pb = &b;
+        if (!pb) br->fail("pivot", "'" + ds.base_rotation_pivot + "' names no body of model " + cs.model.id);
     }
     for (const Tbl& f : d.arrayOfTables("free", false)) {
         f.allowOnly({"name", "mode", "params", "lo", "hi"});

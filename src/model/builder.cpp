@@ -167,6 +167,7 @@ private:
 struct SimbodyModel::Impl {
     ModelSpec spec;
     BaseDrive drive;
+    BaseDrive rotation;  // optional pitch of the slid base (<base>.rotation_accel_y)
     MultibodySystem system;
     SimbodyMatterSubsystem matter{system};
     GeneralForceSubsystem forces{system};
@@ -223,6 +224,27 @@ struct SimbodyModel::Impl {
         if (driven) Motion::Custom(sl, new DriveMotion(&drive));
         coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
         return sl.getMobilizedBodyIndex();
+    }
+    // The driven slide, then a prescribed pitch about lab y through
+    // <base>.rotation_pivot (base frame): a measured torso (T1) rotation.
+    // The angular acceleration table is integrated exactly, as the slide's.
+    MobilizedBodyIndex addSliderPitch(MobilizedBody& parent, const BodySpec& b, const Body& body) {
+        const Rotation R = slideFrame(b);
+        const Vec3 pc = vec3(spec.params.at(b.name + ".p_child"));
+        MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))),
+                                 Body::Massless(), Transform(R));
+        sl.setDefaultQ(param(b.name + ".x0", 0));
+        Motion::Custom(sl, new DriveMotion(&drive));
+        coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
+        const Param& acc = spec.params.at(b.name + ".rotation_accel_y");
+        if (!acc.of_time || acc.of_time->kind != "piecewise")
+            throw std::invalid_argument("model " + spec.id + ": " + b.name + ".rotation_accel_y needs a piecewise table");
+        rotation = BaseDrive::translational(acc.of_time->times, acc.of_time->values, 0, 1, 0, 0);
+        const Vec3 pivot = vec3(spec.params.at(b.name + ".rotation_pivot"));
+        const Rotation zToY(-Pi / 2, XAxis);  // the pin turns about its z: lab y
+        MobilizedBody::Pin pitch(sl, Transform(zToY, pivot - pc), body, Transform(zToY, pivot));
+        Motion::Custom(pitch, new DriveMotion(&rotation));
+        return pitch.getMobilizedBodyIndex();
     }
     // Pin then slide along the rotated axis, through a massless link body
     // (not terminal, so Simbody accepts it: the child's mass is behind it).
@@ -286,6 +308,7 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         if (b.joint == "bushing6" || spec.params.count(b.name + ".rest_angle_y")) ix = spatial::addBushing6(parent, spec, b);
         else if (rot && tr) ix = m.addPinSlider(parent, b, body);
         else if (rot) ix = m.addPin(parent, b, body, first);
+        else if (tr && first && spec.params.count(b.name + ".rotation_accel_y")) ix = m.addSliderPitch(parent, b, body);
         else if (tr) ix = m.addSlider(parent, b, body, first);
         else ix = m.addWeld(parent, b, body);
         m.bodyIx[b.name] = ix;

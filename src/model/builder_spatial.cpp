@@ -266,8 +266,8 @@ double SpatialParts::calcDissipationPower(const State& s) const {
 //  line_angle: rotation of the line from relative_to's origin to `point`
 //    of `body` since rest, ground axes; y: atan2(dx, dz) (positive: top
 //    toward +x), x: atan2(-dy, dz) (positive: right-handed about x).
-//  line_lead_angle: line_angle - rotation_bryant, same component: how far
-//    the neck line leads the head (seed 002's head lag).
+//  line_lead_angle: line_angle - rotation_bryant relative to ground, same
+//    component: how far the neck line leads the head (seed 002's head lag).
 //  element6_force / element6_moment: the resistive load A(Kq + Dqdot) of
 //    `joint`'s element, components x, y, z of its rest frame.
 double SpatialParts::calcChannel(const State& s, const ChannelSpec& ch) const {
@@ -292,9 +292,9 @@ double SpatialParts::calcChannel(const State& s, const ChannelSpec& ch) const {
         if (c == "x") return std::atan2(-v[1], v[2]) - std::atan2(-v0[1], v0[2]);
         throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + q + "; expected y or x");
     };
-    auto bryant = [&] {
-        const Rotation R = ~d.mob(ref()).getBodyRotation(s) * d.mob(ch.body).getBodyRotation(s);
-        const Rotation Rinc = R * ~d.initialRot.at(ch.body + "|" + ref());
+    auto bryant = [&](const std::string& r) {
+        const Rotation R = ~d.mob(r).getBodyRotation(s) * d.mob(ch.body).getBodyRotation(s);
+        const Rotation Rinc = R * ~d.initialRot.at(ch.body + "|" + r);
         double M[3][3];
         for (int i = 0; i < 3; ++i)
             for (int j = 0; j < 3; ++j) M[i][j] = Rinc[i][j];
@@ -321,9 +321,11 @@ double SpatialParts::calcChannel(const State& s, const ChannelSpec& ch) const {
                        d.mob(ref()).getBodyOriginLocation(s);
         return pick(v - d.initialPos.at(ch.body + "." + pt + "|" + ref()));
     }
-    if (q == "rotation_bryant") return bryant();
+    if (q == "rotation_bryant") return bryant(ref());
     if (q == "line_angle") return lineAngle();
-    if (q == "line_lead_angle") return lineAngle() - bryant();
+    // The line's angle is in ground axes, so the head's rotation is too (the
+    // same as relative to a base that does not rotate).
+    if (q == "line_lead_angle") return lineAngle() - bryant("ground");
     if (q == "element6_force" || q == "element6_moment") {
         const Vec6d f = calcElementLoad(s, ch.joint);
         const int off = q == "element6_force" ? 0 : 3;

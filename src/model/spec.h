@@ -214,6 +214,11 @@ struct DiagnosisSpec {
     double noise_db = 30;                // the case's noise model: white, SNR in dB
     std::string structural_axial;        // variant that adds a slip joint (axial_compliance)
     std::vector<std::string> structural_free;  // its free parameters (model parameter names)
+    // base_rotation: a measured rotation of the base about lab y, as an
+    // angular acceleration (SI) on its own time grid, about the origin of
+    // `base_rotation_pivot` (a body rigidly fixed to the base).
+    std::vector<double> base_rotation_t, base_rotation_accel;
+    std::string base_rotation_pivot, base_rotation_source;
 };
 
 struct CaseSpec {

@@ -4,3 +4,5 @@ neckval_add_test(test_biosid_independent test_biosid_independent.cpp LIBS neckva
 # seed 002's 10-body model on the NBDL frontal case (joint load by hand, energy balance).
 neckval_add_test(test_dejager_energy test_dejager_energy.cpp LIBS neckval_sim neckval_io)
 neckval_add_test(test_energy_models test_energy_models.cpp LIBS neckval_io neckval_model)
+# The base_rotation effect's prescribed pitch against its closed form.
+neckval_add_test(test_base_rotation test_base_rotation.cpp LIBS neckval_diagnose neckval_io)
