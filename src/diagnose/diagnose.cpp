@@ -64,6 +64,13 @@ void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& f) {
     if (err) std::rethrow_exception(err);
 }
 
+// The effect's time parameter (an onset, the end of a ramp), or -1.
+int timeParamIndex(const std::vector<EffectParam>& eps) {
+    for (size_t i = 0; i < eps.size(); ++i)
+        if (eps[i].unit == "ms" && eps[i].name == "t0") return static_cast<int>(i);
+    return -1;
+}
+
 // Starting points (unit coordinates) for an effect fit: the free parameters
 // at their recalibrated values, each effect parameter at its typical value;
 // a time parameter (onset, end of a ramp) is started on a grid, since its
@@ -71,13 +78,11 @@ void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& f) {
 std::vector<std::vector<double>> effectStarts(const FitProblem& p, const std::vector<double>& freeX) {
     const auto& eps = p.trial().effect_params;
     std::vector<double> x0 = freeX;
-    int timeIndex = -1;
-    for (size_t i = 0; i < eps.size(); ++i) {
-        const auto& e = eps[i];
+    const int timeIndex = timeParamIndex(eps);
+    for (const auto& e : eps) {
         double v = e.start;
         if (std::isnan(v)) v = e.log_scale ? std::sqrt(e.lo * e.hi) : 0.5 * (e.lo + e.hi);
         x0.push_back(v);
-        if (e.unit == "ms" && e.name == "t0") timeIndex = static_cast<int>(i);
     }
     const std::vector<double> u0 = p.toUnit(x0);
     if (timeIndex < 0) return {u0};
@@ -91,6 +96,20 @@ std::vector<std::vector<double>> effectStarts(const FitProblem& p, const std::ve
 }
 
 }  // namespace
+
+FitResult calibrate(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
+                    bool quick) {
+    const auto freeParams = findFreeParams(cs, nominal);
+    FitProblem p(cs, target, drive, {"", freeParams, {}, nominal});
+    FitOptions fo;
+    fo.global = true;
+    fo.cma_iterations = quick ? 8 : 20;
+    fo.polish_evals = quick ? 40 : 80;
+    std::vector<double> x0;
+    for (const auto& f : freeParams) x0.push_back(f.mode == "scale" ? 1.0 : nominal.params.at(f.params[0]).scalar());
+    fo.starts = {p.toUnit(x0)};
+    return fit(p, fo);
+}
 
 DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const std::vector<double>& ref_t,
                          const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,
@@ -106,6 +125,11 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     const ModelSpec nominal = cs.modelFor(variant);
     const BaseDrive drive = loadDrive(cs);
     const auto freeParams = findFreeParams(cs, nominal);
+    auto addCost = [&R](int sims, long integratorEvals, double simulated) {
+        R.evaluations += sims;
+        R.integrator_evaluations += integratorEvals;
+        R.simulated_seconds += simulated;
+    };
 
     // 1. nominal
     say("nominal model");
@@ -122,17 +146,8 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     rec.id = "recalibrate";
     rec.title = "free parameters refitted, structure unchanged";
     FitProblem recP(cs, T, drive, {"", freeParams, {}, nominal});
-    {
-        FitOptions fo;
-        fo.global = true;
-        fo.cma_iterations = o.quick ? 8 : 20;
-        fo.polish_evals = o.quick ? 40 : 80;
-        std::vector<double> x0;
-        for (const auto& f : freeParams) x0.push_back(f.mode == "scale" ? 1.0 : nominal.params.at(f.params[0]).scalar());
-        fo.starts = {recP.toUnit(x0)};
-        rec.fit = fit(recP, fo);
-        rec.k = static_cast<int>(freeParams.size());
-    }
+    rec.fit = calibrate(cs, T, drive, nominal, o.quick);
+    rec.k = static_cast<int>(freeParams.size());
     const std::vector<double> freeU = recP.toUnit(rec.fit.x);
 
     // 3. effects
@@ -161,6 +176,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         // jointly from the better of the two.
         std::vector<double> bestX;
         double bestF = 1e300;
+        FitResult stageA;  // its cost only
         for (const auto& freeX : {nominalFreeX, rec.fit.x}) {
             ModelSpec held = nominal;
             applyFreeParams(held, nominal, freeParams, freeX);
@@ -168,12 +184,48 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
             FitOptions fa;
             fa.polish_evals = (o.quick ? 30 : 40) + 20 * static_cast<int>(params.size());
             fa.starts = params.empty() ? std::vector<std::vector<double>>{{}} : effectStarts(pa, {});
-            const FitResult ra = params.empty() ? FitResult{{}, {}, {}, {}, pa.evaluate({}), 1, true} : fit(pa, fa);
+            const FitResult ra = fit(pa, fa);
+            stageA.evaluations += ra.evaluations;
+            stageA.integrator_evaluations += ra.integrator_evaluations;
+            stageA.simulated_seconds += ra.simulated_seconds;
             if (ra.best.objective < bestF) {
                 bestF = ra.best.objective;
                 bestX = freeX;
                 bestX.insert(bestX.end(), ra.x.begin(), ra.x.end());
             }
+        }
+        // Hops: a time parameter's objective is corrugated, a minimum per
+        // oscillation of the response, and on a stiff case (VDT B9: ~25 ms
+        // apart on a 237 ms range) finer than the start grid (0.25 of the
+        // range). From the best point, polish again with the time moved by
+        // +-0.1 of its range, while that improves.
+        if (const int ti = timeParamIndex(params); ti >= 0) {
+            const size_t nf = freeParams.size();
+            const std::vector<double> heldFree(bestX.begin(), bestX.begin() + static_cast<long>(nf));
+            std::vector<double> ex(bestX.begin() + static_cast<long>(nf), bestX.end());
+            ModelSpec held = nominal;
+            applyFreeParams(held, nominal, freeParams, heldFree);
+            FitProblem ph(cs, T, drive, {id, {}, params, held});
+            FitOptions fh;
+            fh.polish_evals = (o.quick ? 30 : 40) + 20 * static_cast<int>(params.size());
+            fh.initial_step = 0.03;  // less than the hop: a first step of 0.1 would land back on the old minimum
+            for (int round = 0; round < 3; ++round) {
+                bool better = false;
+                for (double d : {-0.1, 0.1}) {
+                    std::vector<double> u = ph.toUnit(ex);
+                    u[static_cast<size_t>(ti)] += d;
+                    if (u[static_cast<size_t>(ti)] < 0 || u[static_cast<size_t>(ti)] > 1) continue;
+                    fh.starts = {u};
+                    const FitResult rh = fit(ph, fh);
+                    if (rh.best.objective < bestF) { bestF = rh.best.objective; ex = rh.x; better = true; }
+                }
+                if (!better) break;
+            }
+            bestX = heldFree;
+            bestX.insert(bestX.end(), ex.begin(), ex.end());
+            stageA.evaluations += ph.evaluations();
+            stageA.integrator_evaluations += ph.integratorEvaluations();
+            stageA.simulated_seconds += ph.simulatedSeconds();
         }
         FitOptions fo;
         fo.polish_evals = (o.quick ? 30 : 50) + 25 * static_cast<int>(n);
@@ -183,6 +235,9 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         c.title = findEffect(id).title;
         c.cause = findEffect(id).cause;
         c.fit = fit(p, fo);
+        c.fit.evaluations += stageA.evaluations;
+        c.fit.integrator_evaluations += stageA.integrator_evaluations;
+        c.fit.simulated_seconds += stageA.simulated_seconds;
         c.k = static_cast<int>(p.trial().size()) + (params.empty() ? 1 : 0);  // a discrete switch counts as one
         eff[i] = c;
         std::lock_guard<std::mutex> l(mu);
@@ -305,8 +360,19 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         R.threshold_source = "parametric bootstrap: " + std::to_string(o.bootstrap) + " replicates, " +
                              std::to_string(static_cast<int>((1 - o.alpha) * 100)) + " % quantile of the largest spurious BIC gain";
     }
+    // A pair must beat each of its two effects alone by the threshold, as an
+    // effect must beat the recalibration; else its second effect fits noise
+    // (VDT L7: gravity_offset + time_offset with dt = 0.08 ms, BIC 0.9 ahead).
+    auto pairEarns = [&](const ModelCandidate& c) {
+        const auto plus = c.id.find('+');
+        if (plus == std::string::npos) return true;
+        for (const auto& s : eff)
+            if ((s.id == c.id.substr(0, plus) || s.id == c.id.substr(plus + 1)) && c.bic > s.bic - R.threshold) return false;
+        return true;
+    };
     std::vector<const ModelCandidate*> ranked;
-    for (const auto& c : eff) ranked.push_back(&c);
+    for (const auto& c : eff)
+        if (pairEarns(c)) ranked.push_back(&c);
     std::sort(ranked.begin(), ranked.end(), [](auto* a, auto* b) { return a->bic < b->bic; });
     if (!ranked.empty() && -ranked[0]->d_bic > R.threshold && ranked[0]->d_aicc < 0) {
         R.verdict = ranked[0]->id;
@@ -441,6 +507,8 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
             fo.starts = {freeU};
             const FitResult fr = fit(p, fo);
             R.windows[w] = {a, b, fr.x, fr.se};
+            std::lock_guard<std::mutex> l(mu);
+            addCost(fr.evaluations, fr.integrator_evaluations, fr.simulated_seconds);
         });
         // Constancy: chi-square of the window estimates about their weighted mean.
         double chi2 = 0;
@@ -489,6 +557,8 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         FitProblem pn(cs, T, drive, {"", {}, {}, nominal});
         R.series_nominal = pn.simulateFull({});
         R.series_best = pb.simulateFull(bc->fit.x);
+        addCost(pn.evaluations(), pn.integratorEvaluations(), pn.simulatedSeconds());
+        addCost(pb.evaluations(), pb.integratorEvaluations(), pb.simulatedSeconds());
     }
     for (size_t c = 0; c < nc; ++c) {
         const auto& name = T.channels[c];
@@ -512,9 +582,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         R.score_before.push_back({name, calcIso18571(grid, ref, a).total});
         R.score_after.push_back({name, calcIso18571(grid, ref, b).total});
     }
-    int evals = 0;
-    for (const auto& c : R.candidates) evals += c.fit.evaluations;
-    R.evaluations = evals;
+    for (const auto& c : R.candidates) addCost(c.fit.evaluations, c.fit.integrator_evaluations, c.fit.simulated_seconds);
     R.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return R;
 }

@@ -94,8 +94,15 @@ struct DiagnosisResult {
     Series series_nominal, series_best;
     std::string best_id;
     double wall_seconds = 0;
-    int evaluations = 0;
+    int evaluations = 0;               // simulations, all stages
+    long integrator_evaluations = 0;   // derivative evaluations over them
+    double simulated_seconds = 0;
 };
+
+// Step 2 alone: the case's free parameters fitted to the target (CMA-ES
+// from the nominal values, then BOBYQA).
+FitResult calibrate(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
+                    bool quick);
 
 DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const std::vector<double>& ref_t,
                          const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,

@@ -205,9 +205,11 @@ std::vector<EffectParam> findEffectParams(const std::string& id, const CaseSpec&
     const double ta = cs.scoring.t_start * 1e3, T = (cs.scoring.t_end - cs.scoring.t_start) * 1e3;
     std::string why;
     std::vector<EffectParam> p;
+    // Any law on the joint: a joint may carry two (VDT NP: flexure and slip).
     auto hasLaw = [&](const std::string& type) {
         for (const auto& j : joints)
-            if (const auto* l = lawAt(base, j); l && l->type == type) return true;
+            for (const auto& l : base.laws)
+                if (l.joint == j && l.type == type) return true;
         return false;
     };
     if (id == "stiffness_decay") {
@@ -256,6 +258,8 @@ std::vector<EffectParam> findEffectParams(const std::string& id, const CaseSpec&
     } else if (id == "upper_joint_compliance") {
         const std::string j = upperJoint(cs, base);
         if (j.empty() || paramsOf(base, {j}, true).empty()) why = "no upper (head) joint with a stiffness";
+        for (const auto& b : base.bodies)  // a locked joint's law has no effect (VDT: HN locked)
+            if (!j.empty() && b.joint_name == j && !b.locked.empty() && !b.hasRotation() && !b.hasTranslation()) why = "the upper joint " + j + " is locked";
         p = {{"factor", "1", "upper joint stiffness / modelled", 0.05, 0.95, true, 0.5}};
     } else if (id == "base_rotation") {
         // A switch: the measured rotation as it is, nothing fitted.

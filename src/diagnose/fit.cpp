@@ -117,7 +117,10 @@ Evaluation FitProblem::evaluate(const std::vector<double>& x) const {
         for (const auto& name : target_.channels)
             for (const auto& c : em.channels)
                 if (c.name == name) chans.push_back(c);
-        const Series s = simulate(model, settings_, chans);
+        SimulationStats stats;
+        const Series s = simulate(model, settings_, chans, &stats);
+        integrator_evals_ += stats.evaluations;
+        simulated_s_ += settings_.t_end;
         e.sim.resize(chans.size());
         e.rss.assign(chans.size(), 0.0);
         e.objective = 0;
@@ -188,7 +191,9 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
     for (const auto& e : p.trial().effect_params) { r.names.push_back(e.name); r.units.push_back(e.unit); }
     if (n == 0) {
         r.best = p.evaluate({});
-        r.evaluations = 1;
+        r.evaluations = p.evaluations();
+        r.integrator_evaluations = p.integratorEvaluations();
+        r.simulated_seconds = p.simulatedSeconds();
         r.converged = true;
         return r;
     }
@@ -228,7 +233,7 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
         opt.set_maxeval(o.polish_evals);
         opt.set_xtol_abs(1e-4);
         opt.set_ftol_rel(1e-7);
-        opt.set_initial_step(0.1);
+        opt.set_initial_step(o.initial_step);
         std::vector<double> u = s;
         double f = 0;
         try {
@@ -285,13 +290,19 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
         }
     }
     r.evaluations = p.evaluations();
+    r.integrator_evaluations = p.integratorEvaluations();
+    r.simulated_seconds = p.simulatedSeconds();
     return r;
 }
 
 Series FitProblem::simulateFull(const std::vector<double>& x) const {
     const EffectedModel em = makeModel(x);
     SimbodyModel model(em.model, drive_);
-    Series s = simulate(model, cs_.sim, em.channels);
+    SimulationStats stats;
+    Series s = simulate(model, cs_.sim, em.channels, &stats);
+    ++evals_;
+    integrator_evals_ += stats.evaluations;
+    simulated_s_ += cs_.sim.t_end;
     if (em.time_shift != 0) {
         const std::vector<double> t = s.t;
         for (auto& c : s.channels) {

@@ -68,7 +68,9 @@ public:
     const TrialSpec& trial() const { return trial_; }
     const FitTarget& target() const { return target_; }
     const CaseSpec& caseSpec() const { return cs_; }
-    int evaluations() const { return evals_; }
+    int evaluations() const { return evals_; }  // simulations run (evaluate and simulateFull)
+    long integratorEvaluations() const { return integrator_evals_; }
+    double simulatedSeconds() const { return simulated_s_; }
 
 private:
     const CaseSpec& cs_;
@@ -77,14 +79,18 @@ private:
     TrialSpec trial_;
     SimulationSettings settings_;
     mutable int evals_ = 0;
+    mutable long integrator_evals_ = 0;
+    mutable double simulated_s_ = 0;
 };
 
 struct FitResult {
     std::vector<double> x, se;  // parameters and standard errors (own units)
     std::vector<std::string> names, units;
     Evaluation best;
-    int evaluations = 0;
+    int evaluations = 0;              // simulations
     bool converged = false;
+    long integrator_evaluations = 0;  // derivative evaluations over the simulations
+    double simulated_seconds = 0;
 };
 
 struct FitOptions {
@@ -93,6 +99,7 @@ struct FitOptions {
     int polish_evals = 80;
     std::vector<std::vector<double>> starts;  // in unit coordinates; empty: centre
     double n_eff_ratio = 1;   // N_eff / N for the standard errors
+    double initial_step = 0.1;  // BOBYQA's first step, unit coordinates
 };
 FitResult fit(const FitProblem& p, const FitOptions& o);
 

@@ -23,8 +23,17 @@ namespace fs = std::filesystem;
 
 namespace neckval {
 
-SynthesizeResult synthesizeCase(const CaseSpec& cs, const SynthesizeRequest& req, const std::string& out_dir) {
+SynthesizeResult synthesizeCase(const CaseSpec& original, const SynthesizeRequest& req, const std::string& out_dir) {
     SynthesizeResult res;
+    // The case as the copy will be: which effects apply can depend on the
+    // compared channels (gravity_offset).
+    CaseSpec cs = original;
+    for (const auto& name : req.compare) {
+        bool found = false;
+        for (auto& c : cs.channels)
+            if (c.name == name) found = c.compare = true;
+        if (!found) throw std::invalid_argument("synthesize: the case has no channel '" + name + "' to compare");
+    }
     const ModelSpec base = cs.modelFor(req.variant);
     const std::string effect = req.effect == "none" ? "" : req.effect;
     std::vector<EffectParam> params;
@@ -123,6 +132,12 @@ SynthesizeResult synthesizeCase(const CaseSpec& cs, const SynthesizeRequest& req
     prov.insert("source", what.str());
     ref.insert("provenance", prov);
     tbl.insert_or_assign("reference", ref);
+    if (auto* arr = tbl["channel"].as_array())
+        for (auto& node : *arr)
+            if (auto* t = node.as_table())
+                for (const auto& name : req.compare)
+                    if (t->get_as<std::string>("name") && t->get_as<std::string>("name")->get() == name)
+                        t->insert_or_assign("compare", true);
     if (!req.variant.empty()) tbl["case"].as_table()->insert_or_assign("default_variant", req.variant);
     std::ostringstream os;
     os << "# SYNTHETIC copy of " << cs.path << " made by neckval synthesize\n" << tbl << "\n";

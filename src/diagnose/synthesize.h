@@ -20,6 +20,9 @@ struct SynthesizeRequest {
     std::string variant;
     unsigned long seed = 1;
     double noise_db = 30;                // <= 0: no noise
+    // Channels to compare in the copy besides those the case compares (a
+    // case without a reference time series, e.g. VDT, compares none).
+    std::vector<std::string> compare;
 };
 
 struct SynthesizeResult {
