@@ -2,7 +2,7 @@
 //
 // Each draw picks an effect and its size from a seeded generator (sizes
 // large enough to change the response RMS by >= 5 %, as the issue asks;
-// smaller draws are redrawn), writes a synthetic BioSID case with 30 dB
+// smaller draws are redrawn), writes a synthetic BioSID or VDT case with 30 dB
 // white noise (neckval synthesize), and runs the diagnosis on it blind: the
 // diagnosis sees only the case folder, not truth.json. Then:
 //  - the named effect is the hidden one (top-1), or "none" for effect-free
@@ -14,8 +14,10 @@
 // The larger sweep with the confusion matrix is bench/, not CI.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <random>
 
 #include <unistd.h>
@@ -66,22 +68,21 @@ Draw makeDraw(int i, int attempt) {
 bool isSize(const std::string& effect, const std::string& p) {
     if (effect == "added_head_mass") return p == "mass";
     if (effect == "stiffness_decay") return p == "ratio";
-    return p == "factor" || p == "ratio" || p == "dt";
+    return p == "factor" || p == "ratio" || p == "dt" || p == "c2";
 }
 
-class HiddenEffect : public ::testing::TestWithParam<int> {};
-
-TEST_P(HiddenEffect, DiagnosisNamesTheHiddenEffect) {
-    const int i = GetParam();
-    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
-    const fs::path dir = fs::temp_directory_path() / ("neckval_hidden_" + std::to_string(i) + "_" + std::to_string(::getpid()));
+// Synthesizes the draw (redrawn until it changes the response RMS by 5 %),
+// diagnoses it blind and checks the verdict, parameters and gain.
+void checkDraw(const CaseSpec& cs, const std::vector<std::string>& compare, const std::function<Draw(int)>& draw,
+               const std::string& tag) {
+    const fs::path dir = fs::temp_directory_path() / ("neckval_hidden_" + tag + "_" + std::to_string(::getpid()));
     Draw d;
     SynthesizeResult syn;
     for (int attempt = 0;; ++attempt) {
         ASSERT_LT(attempt, 10) << "no draw changed the response by 5 %";
-        d = makeDraw(i, attempt);
+        d = draw(attempt);
         fs::remove_all(dir);
-        SynthesizeRequest rq{d.effect, d.set, cs.default_variant, d.seed, 30};
+        SynthesizeRequest rq{d.effect, d.set, cs.default_variant, d.seed, 30, compare};
         syn = synthesizeCase(cs, rq, dir.string());
         if (d.effect == "none" || syn.rms_change >= 0.05) break;
     }
@@ -121,7 +122,50 @@ TEST_P(HiddenEffect, DiagnosisNamesTheHiddenEffect) {
     EXPECT_GT(after, before) << "ISO 18571 gain";
 }
 
+class HiddenEffect : public ::testing::TestWithParam<int> {};
+
+TEST_P(HiddenEffect, DiagnosisNamesTheHiddenEffect) {
+    const int i = GetParam();
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
+    checkDraw(cs, {}, [i](int attempt) { return makeDraw(i, attempt); }, "biosid" + std::to_string(i));
+}
+
 INSTANTIATE_TEST_SUITE_P(BiosidDraws, HiddenEffect, ::testing::Range(0, 8));
+
+// VDT draws: the case's compared channels are those its source measured
+// (L7: head z acceleration; B9: head z, x and forward rotation), sizes drawn
+// inside the middle 80 % of each effect parameter's range. Two effects that
+// only these cases have (a slip joint's quadratic damping; a ramp whose
+// onset objective has minima ~25 ms apart) and one effect-free draw each.
+struct VdtDraw { std::string caseId, effect; };
+const VdtDraw kVdt[] = {{"vdt-10gz-b9", "damping_ramp"}, {"vdt-10gz-l7", "quadratic_damping"},
+                        {"vdt-10gz-b9", "none"}, {"vdt-10gz-l7", "none"}};
+
+class HiddenEffectVdt : public ::testing::TestWithParam<int> {};
+
+TEST_P(HiddenEffectVdt, DiagnosisNamesTheHiddenEffect) {
+    const int i = GetParam();
+    const VdtDraw& v = kVdt[i];
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/" + v.caseId);
+    const std::vector<std::string> compare = v.caseId == "vdt-10gz-l7"
+        ? std::vector<std::string>{"head_accel_z"} : std::vector<std::string>{"head_accel_z", "head_accel_x", "head_rotation"};
+    CaseSpec view = cs;
+    for (auto& c : view.channels) c.compare = std::find(compare.begin(), compare.end(), c.name) != compare.end();
+    const ModelSpec base = view.modelFor(view.default_variant);
+    const auto params = v.effect == "none" ? std::vector<EffectParam>{} : findEffectParams(v.effect, view, base, nullptr);
+    auto draw = [&](int attempt) {
+        std::mt19937_64 g(31337 * static_cast<unsigned long>(i) + 104729 * static_cast<unsigned long>(attempt) + 5);
+        Draw d{v.effect, {}, 900 + static_cast<unsigned long>(i) * 13 + static_cast<unsigned long>(attempt)};
+        for (const auto& p : params) {
+            const double u = uniform(g, 0.1, 0.9);
+            d.set.push_back({p.name, p.log_scale ? p.lo * std::pow(p.hi / p.lo, u) : p.lo + u * (p.hi - p.lo)});
+        }
+        return d;
+    };
+    checkDraw(cs, compare, draw, "vdt" + std::to_string(i));
+}
+
+INSTANTIATE_TEST_SUITE_P(VdtDraws, HiddenEffectVdt, ::testing::Range(0, 4));
 
 }  // namespace
 }  // namespace neckval
