@@ -6,11 +6,10 @@ add_executable(neckval_bench
   bench_bare.cpp        # BareSimbody/biosid-lateral-hnp (the reference loop)
   bench_score.cpp       # Score/<case>/<channel>
   bench_run.cpp         # FullRun/jobs:N, Sweep/...
-  # Calibrate/<case> and Diagnose/<case> (issue 6): add bench_calibrate.cpp
-  # and bench_diagnose.cpp here, registered from bench_main.cpp.
+  bench_diagnose.cpp    # Calibrate/biosid-lateral-hnp, Diagnose/biosid-lateral-hnp
 )
 target_include_directories(neckval_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(neckval_bench PRIVATE neckval_pipeline neckval_sim neckval_io neckval_simbody
+target_link_libraries(neckval_bench PRIVATE neckval_diagnose neckval_pipeline neckval_sim neckval_io neckval_simbody
                       benchmark::benchmark neckval_warnings)
 target_compile_definitions(neckval_bench PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -28,5 +28,6 @@ void registerSimulate();
 void registerBare();
 void registerScore();
 void registerRun();
+void registerDiagnose();  // Calibrate/ and Diagnose/biosid-lateral-hnp
 
 }  // namespace neckval::bench

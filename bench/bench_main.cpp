@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
     registerBare();
     registerScore();
     registerRun();
-    // Calibrate/<case> and Diagnose/<case> (issue 6) register here.
+    registerDiagnose();  // Calibrate/ and Diagnose/biosid-lateral-hnp
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

@@ -1,17 +1,36 @@
-// neckval_diagnosis_sweep [--draws N] [--jobs J] [--snr DB]
+// neckval_diagnosis_sweep [--case ID] [--draws N] [--first I] [--jobs J] [--snr DB]
+//                         [--min-rms F] [--effects a,b,...] [--verbose] [--full]
 // The hidden-effect sweep behind tests/diagnosis at a larger scale (not a
-// CI test: it takes minutes). Draws effects and sizes on the BioSID case,
-// including small ones and effect-free draws, diagnoses each blind and
-// prints the confusion matrix, the detection rate against the effect's size
-// (change of the response RMS), the false-positive rate and the parameter
-// errors.
+// CI test: it takes minutes). Draws effects applicable to the case and
+// their sizes, including effect-free draws, writes each as a synthetic case
+// (30 dB by default), diagnoses it blind (the diagnosis loads only the
+// synthetic case folder) and prints the confusion matrix, the detection
+// rate against the effect's size (change of the response RMS, printed per
+// draw), the false-positive rate with its Clopper-Pearson bound, the
+// parameter errors and the time per diagnosis.
+//
+// --case: a folder name under cases/ (default biosid-lateral-hnp). Cases
+// without a reference time series (VDT) compare the channels their source
+// reports as measured (kCompared). BioSID keeps its hand-set size ranges
+// (the numbers earlier sweeps used); other cases draw each parameter
+// inside the middle 80 % of its range (log where the range is), since a
+// value on a bound is not the fit's business.
+// --min-rms F: redraw an effect until it changes the response RMS by >= F
+// (the done criterion counts draws of >= 5 %; 0 keeps all sizes).
+// --first I: start at draw I (to split a sweep between runs; draws are a
+// function of their index, so the split changes nothing).
+// --verbose: every candidate's objective, delta BIC and AICc, parameters.
+// --full: the diagnosis's full evaluation budget (default: --quick, as the
+// ctest draws run it).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <algorithm>
+#include <functional>
 #include <map>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -25,35 +44,146 @@
 namespace fs = std::filesystem;
 using namespace neckval;
 
+namespace {
+
+// What the sources measured, for cases whose reference has no time series:
+// L7 (seed 000 sec. 2) its head z acceleration (the rotations are locked in
+// the viscoelastic run); B9 (sec. 4.1-4.2) head z, x and forward rotation.
+const std::map<std::string, std::vector<std::string>> kCompared = {
+    {"vdt-10gz-l7", {"head_accel_z"}},
+    {"vdt-10gz-b9", {"head_accel_z", "head_accel_x", "head_rotation"}},
+};
+
+using Set = std::vector<std::pair<std::string, double>>;
+
+Set drawBiosid(const std::string& e, const std::function<double(double, double)>& U) {
+    // Sizes from barely visible to large (log-uniform where it is a ratio).
+    if (e == "stiffness_decay") return {{"t0", U(40, 150)}, {"ratio", std::exp(U(std::log(0.15), std::log(0.9)))}, {"tau", U(5, 20)}};
+    if (e == "damping_ramp") return {{"factor", std::exp(U(std::log(1.2), std::log(6)))}, {"t0", U(50, 180)}};
+    if (e == "upper_joint_compliance") return {{"factor", U(0.3, 0.93)}};
+    if (e == "added_head_mass") return {{"mass", U(0.1, 1.5)}, {"dx", U(-30, 30)}};
+    if (e == "time_offset") return {{"dt", (U(0, 1) < 0.5 ? -1 : 1) * U(0.3, 8)}};
+    if (e == "hysteresis") return {{"ratio", U(0.4, 0.93)}};
+    return {};
+}
+
+Set drawGeneric(const std::vector<EffectParam>& ps, const std::function<double(double, double)>& U) {
+    Set s;
+    for (const auto& p : ps) {
+        const double u = U(0.1, 0.9);
+        s.push_back({p.name, p.log_scale ? p.lo * std::pow(p.hi / p.lo, u) : p.lo + u * (p.hi - p.lo)});
+    }
+    return s;
+}
+
+// The size of an effect (asserted to 10 %) and its onset (to 5 ms); other
+// parameters (a decay's time constant, a mass's offset) shape it.
+bool isSize(const std::string& effect, const std::string& p) {
+    if (effect == "added_head_mass") return p == "mass";
+    if (effect == "stiffness_decay") return p == "ratio";
+    return p == "factor" || p == "ratio" || p == "dt" || p == "c2";
+}
+
+// Two-sided 95 % Clopper-Pearson upper bound of a rate, x of n.
+double clopperPearsonUpper(int x, int n) {
+    if (x >= n) return 1;
+    auto cdf = [&](double p) {  // P(X <= x)
+        double s = 0;
+        for (int k = 0; k <= x; ++k)
+            s += std::exp(std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0) + k * std::log(p) +
+                          (n - k) * std::log1p(-p));
+        return s;
+    };
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 60; ++i) (cdf(0.5 * (lo + hi)) > 0.025 ? lo : hi) = 0.5 * (lo + hi);
+    return hi;
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-    int draws = 28, jobs = 2;
-    double snr = 30;
-    for (int i = 1; i + 1 < argc; i += 2) {
+    int draws = 28, jobs = 2, first = 0;
+    double snr = 30, minRms = 0;
+    std::string caseId = "biosid-lateral-hnp", effectList;
+    bool verbose = false, quick = true;
+    for (int i = 1; i < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--verbose")) { verbose = true; --i; continue; }
+        if (!std::strcmp(argv[i], "--full")) { quick = false; --i; continue; }
+        if (i + 1 >= argc) { std::fprintf(stderr, "%s needs a value\n", argv[i]); return 2; }
         if (!std::strcmp(argv[i], "--draws")) draws = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--first")) first = std::atoi(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--jobs")) jobs = std::atoi(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--snr")) snr = std::atof(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--min-rms")) minRms = std::atof(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--case")) caseId = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--effects")) effectList = argv[i + 1];
+        else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
     }
-    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
-    const std::vector<std::string> effects = {"none", "stiffness_decay", "damping_ramp", "upper_joint_compliance",
-                                              "added_head_mass", "time_offset", "hysteresis"};
-    std::mt19937_64 g(2026);
-    auto U = [&](double a, double b) { return a + (b - a) * std::uniform_real_distribution<double>(0, 1)(g); };
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/" + caseId);
+    const bool biosid = caseId == "biosid-lateral-hnp";
+    const std::vector<std::string> compare = kCompared.count(caseId) ? kCompared.at(caseId) : std::vector<std::string>{};
+    // The effects that apply to the case as it will be diagnosed (its compared channels set).
+    CaseSpec view = cs;
+    for (auto& c : view.channels)
+        if (std::find(compare.begin(), compare.end(), c.name) != compare.end()) c.compare = true;
+    const ModelSpec base = view.modelFor(view.default_variant);
+    std::vector<std::string> effects = {"none"};
+    if (biosid) effects = {"none", "stiffness_decay", "damping_ramp", "upper_joint_compliance", "added_head_mass", "time_offset", "hysteresis"};
+    else
+        for (const auto& e : getEffectCatalog()) {
+            std::string why;
+            findEffectParams(e.id, view, base, &why);
+            if (why.empty()) effects.push_back(e.id);
+            else std::printf("not applicable: %s (%s)\n", e.id.c_str(), why.c_str());
+        }
+    if (!effectList.empty()) {
+        effects.clear();
+        std::stringstream ss(effectList);
+        for (std::string e; std::getline(ss, e, ',');) effects.push_back(e);
+    }
+    std::printf("case %s, variant %s, compared:", caseId.c_str(), cs.default_variant.c_str());
+    for (const auto& c : view.channels)
+        if (c.compare) std::printf(" %s", c.name.c_str());
+    std::printf("; %.0f dB; effects drawn in turn:", snr);
+    for (const auto& e : effects) std::printf(" %s", e.c_str());
+    std::printf("\n");
+
     std::map<std::string, std::map<std::string, int>> confusion;
-    struct Row { std::string truth, verdict; double rms, perr; };
+    struct Row { std::string truth, verdict; double rms; std::vector<double> sizeErr, onsetErr; double seconds; };
     std::vector<Row> rows;
-    for (int i = 0; i < draws; ++i) {
+    for (int i = first; i < first + draws; ++i) {
         const std::string e = effects[static_cast<size_t>(i) % effects.size()];
-        // Sizes from barely visible to large (log-uniform where it is a ratio).
-        std::vector<std::pair<std::string, double>> set;
-        if (e == "stiffness_decay") set = {{"t0", U(40, 150)}, {"ratio", std::exp(U(std::log(0.15), std::log(0.9)))}, {"tau", U(5, 20)}};
-        else if (e == "damping_ramp") set = {{"factor", std::exp(U(std::log(1.2), std::log(6)))}, {"t0", U(50, 180)}};
-        else if (e == "upper_joint_compliance") set = {{"factor", U(0.3, 0.93)}};
-        else if (e == "added_head_mass") set = {{"mass", U(0.1, 1.5)}, {"dx", U(-30, 30)}};
-        else if (e == "time_offset") set = {{"dt", (U(0, 1) < 0.5 ? -1 : 1) * U(0.3, 8)}};
-        else if (e == "hysteresis") set = {{"ratio", U(0.4, 0.93)}};
+        std::vector<EffectParam> ps;
+        if (e != "none") ps = findEffectParams(e, view, base, nullptr);
         const fs::path dir = fs::temp_directory_path() / ("neckval_sweep_" + std::to_string(::getpid()) + "_" + std::to_string(i));
-        SynthesizeRequest rq{e, set, cs.default_variant, 5000 + static_cast<unsigned long>(i), snr};
-        const SynthesizeResult syn = synthesizeCase(cs, rq, dir.string());
+        Set set;
+        SynthesizeResult syn;
+        int attempt = 0;
+        for (;; ++attempt) {
+            // Each draw is a function of (case, index, attempt) only.
+            std::mt19937_64 g(2026 + 7919 * static_cast<unsigned long>(i) + 104729 * static_cast<unsigned long>(attempt) +
+                              (biosid ? 0 : std::hash<std::string>{}(caseId)));
+            auto U = [&](double a, double b) { return a + (b - a) * std::uniform_real_distribution<double>(0, 1)(g); };
+            set = biosid ? drawBiosid(e, U) : drawGeneric(ps, U);
+            SynthesizeRequest rq{e, set, cs.default_variant, 5000 + static_cast<unsigned long>(i) + 100000ul * attempt, snr, compare};
+            fs::remove_all(dir);
+            syn = synthesizeCase(cs, rq, dir.string());
+            // An effect without parameters (a switch) is the same every draw.
+            if (e == "none" || syn.rms_change >= minRms || ps.empty() || attempt >= 30) break;
+        }
+        if (e != "none" && syn.rms_change < minRms) {
+            std::printf("[%2d] %s: %s the response RMS by %.0f %% (%.1f %%); skipped\n", i, e.c_str(),
+                        ps.empty() ? "does not change" : "no draw in 30 changed", 100 * minRms, 100 * syn.rms_change);
+            fs::remove_all(dir);
+            continue;
+        }
+        // Blind: only the synthetic case folder goes to the diagnosis.
         const CaseSpec sc = loadCase(dir.string());
         const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
         std::vector<std::pair<std::string, std::vector<double>>> chans;
@@ -61,22 +191,35 @@ int main(int argc, char** argv) {
         DiagnoseOptions o;
         o.jobs = jobs;
         o.windows = 0;
-        o.quick = true;
+        o.quick = quick;
         const DiagnosisResult r = diagnose(sc, sc.default_variant, ref.time(), chans, "synthetic", o);
         fs::remove_all(dir);
-        // Error of the size parameter (relative) or onset (ms), when named right.
-        double perr = NAN;
-        for (const auto& c : r.candidates)
-            if (c.id == e && r.verdict == e)
-                for (size_t k = 0; k < c.fit.names.size(); ++k)
-                    for (const auto& [n, v] : set)
-                        if (n == c.fit.names[k] && (n == "ratio" || n == "factor" || n == "mass" || n == "dt"))
-                            perr = std::abs(c.fit.x[k] - v) / std::abs(v);
+        Row row{e, r.verdict, syn.rms_change, {}, {}, r.wall_seconds};
+        std::string fitted;
+        for (const auto& c : r.candidates) {
+            if (c.id != e) continue;
+            for (size_t k = 0; k < c.fit.names.size(); ++k)
+                for (const auto& [n, v] : set) {
+                    if (n != c.fit.names[k]) continue;
+                    char buf[96];
+                    std::snprintf(buf, sizeof buf, " %s %.4g/%.4g", n.c_str(), c.fit.x[k], v);
+                    fitted += buf;
+                    if (r.verdict != e) continue;  // errors only of a right verdict
+                    if (n == "t0") row.onsetErr.push_back(std::abs(c.fit.x[k] - v));
+                    else if (isSize(e, n)) row.sizeErr.push_back(std::abs(c.fit.x[k] - v) / std::abs(v));
+                }
+        }
         const std::string verdict = r.verdict == "recalibrate" || r.verdict == "unexplained" ? "none" : r.verdict;
         confusion[e][verdict]++;
-        rows.push_back({e, r.verdict, syn.rms_change, perr});
-        std::printf("[%2d/%d] hidden %-24s RMS change %5.1f %%  -> %-32s (%.0f s)\n", i + 1, draws, e.c_str(),
-                    100 * syn.rms_change, r.verdict.c_str(), r.wall_seconds);
+        rows.push_back(row);
+        std::printf("[%2d] hidden %-22s RMS change %5.1f %% -> %-26s %4.0f s  fitted/hidden:%s\n", i, e.c_str(),
+                    100 * syn.rms_change, r.verdict.c_str(), r.wall_seconds, fitted.c_str());
+        if (verbose)
+            for (const auto& c : r.candidates) {
+                std::printf("      %-34s J %.4g  dBIC %7.1f  dAICc %7.1f:", c.id.c_str(), c.fit.best.objective, c.d_bic, c.d_aicc);
+                for (size_t k = 0; k < c.fit.x.size(); ++k) std::printf(" %s=%.4g", c.fit.names[k].c_str(), c.fit.x[k]);
+                std::printf("\n");
+            }
         std::fflush(stdout);
     }
     std::printf("\nconfusion matrix (rows: hidden, columns: named; recalibrate/unexplained count as none)\n%-24s", "");
@@ -99,15 +242,26 @@ int main(int argc, char** argv) {
             if (r.truth != "none" && r.rms >= bins[b] && r.rms < bins[b + 1]) { ++n; hit += r.verdict == r.truth; }
         std::printf("  %4.0f-%-4.0f %%: %d of %d\n", bins[b] * 100, std::min(bins[b + 1], 9.99) * 100, hit, n);
     }
-    int nNone = 0, fp = 0;
-    std::vector<double> errs;
+    int nNone = 0, fp = 0, nBig = 0, hitBig = 0;
+    std::vector<double> sizeErr, onsetErr, secs;
     for (const auto& r : rows) {
-        if (r.truth == "none") { ++nNone; fp += r.verdict != "none" && r.verdict != "recalibrate"; }
-        if (std::isfinite(r.perr)) errs.push_back(r.perr);
+        secs.push_back(r.seconds);
+        if (r.truth == "none") { ++nNone; fp += r.verdict != "none" && r.verdict != "recalibrate" && r.verdict != "unexplained"; }
+        else if (r.rms >= 0.05) { ++nBig; hitBig += r.verdict == r.truth; }
+        sizeErr.insert(sizeErr.end(), r.sizeErr.begin(), r.sizeErr.end());
+        onsetErr.insert(onsetErr.end(), r.onsetErr.begin(), r.onsetErr.end());
     }
-    std::sort(errs.begin(), errs.end());
-    std::printf("false positives on effect-free draws: %d of %d\n", fp, nNone);
-    if (!errs.empty())
-        std::printf("size-parameter relative error: median %.3f, worst %.3f (%zu draws)\n", errs[errs.size() / 2], errs.back(), errs.size());
+    std::printf("top-1 right on effects changing the RMS by >= 5 %%: %d of %d\n", hitBig, nBig);
+    std::printf("false positives (an effect named) on effect-free draws: %d of %d (95 %% Clopper-Pearson upper bound %.3f)\n", fp, nNone,
+                nNone ? clopperPearsonUpper(fp, nNone) : 1.0);
+    if (!sizeErr.empty())
+        std::printf("size-parameter relative error: median %.3f, worst %.3f (%zu values)\n", median(sizeErr),
+                    *std::max_element(sizeErr.begin(), sizeErr.end()), sizeErr.size());
+    if (!onsetErr.empty())
+        std::printf("onset error [ms]: median %.2f, worst %.2f (%zu values)\n", median(onsetErr),
+                    *std::max_element(onsetErr.begin(), onsetErr.end()), onsetErr.size());
+    if (!secs.empty())
+        std::printf("time per diagnosis [s] (--jobs %d): median %.1f, worst %.1f\n", jobs, median(secs),
+                    *std::max_element(secs.begin(), secs.end()));
     return 0;
 }
