@@ -38,7 +38,7 @@ SweepParam parseSweepParam(const std::string& text) {
         ++c;
         const double n = number("N");
         if (n < 1 || n != std::floor(n) || n > 1e6)
-            throw std::invalid_argument("--param '" + text + "': N must be a whole number >= 1");
+            throw std::invalid_argument("--param '" + text + "': N must be a whole number from 1 to 1e6");
         p.n = static_cast<int>(n);
     }
     std::string unit(c);
@@ -53,11 +53,17 @@ SweepPlan makeGrid(const std::vector<SweepParam>& params) {
     SweepPlan plan;
     plan.params = params;
     size_t total = 1;
+    std::string shape;  // "100000 x 10000", for the message
+    bool tooMany = false;
     for (const auto& p : params) {
         if (p.n < 1) throw std::invalid_argument("--param " + p.name + ": a grid needs NAME=LO:HI:N");
-        total *= static_cast<size_t>(p.n);
-        if (total > 10000000) throw std::invalid_argument("sweep grid has more than 1e7 samples");
+        shape += (shape.empty() ? "" : " x ") + std::to_string(p.n);
+        tooMany = tooMany || static_cast<double>(total) * p.n > 1e7;  // checked before it can overflow
+        if (!tooMany) total *= static_cast<size_t>(p.n);
     }
+    if (tooMany)
+        throw std::invalid_argument("sweep: the --param grid has " + shape +
+                                    " points, more than 1e7 samples; expected at most 1e7 (fewer points)");
     if (params.empty()) throw std::invalid_argument("sweep: give at least one --param");
     for (size_t i = 0; i < total; ++i) {
         std::vector<double> v(params.size());

@@ -7,8 +7,8 @@
 //  - that no simulation ran and nothing was written: the previous report in
 //    --out (or the previous --out CSV) is byte-identical, and no staging
 //    (.partial.*, .old.*, .tmp.*) is left next to it.
-// The test writes every message to build/bad-input-messages.md (the source
-// of the table in docs/bad-input.md).
+// The test writes every message to <build>/bad-input-messages/, one table
+// row per class (the source of the table in docs/bad-input.md).
 #include "cli_harness.h"
 
 #include <gtest/gtest.h>
@@ -21,7 +21,7 @@ namespace {
 
 struct BadInput {
     std::string name;          // the class, as in docs/bad-input.md
-    std::string verb;          // run | simulate | compare | baseline | filter | none
+    std::string verb;          // run | simulate | compare | baseline | sweep | filter | none
     std::function<void(const fs::path& root, const fs::path& caseDir)> defect;
     std::vector<std::string> expect;  // substrings of the error line ({case}, {model} expanded)
     std::vector<std::string> extra_args = {};
@@ -188,6 +188,18 @@ std::vector<BadInput> table() {
         {"--out is a file", "run-outfile", nullptr, {"report.txt: exists and is not a folder; expected a report folder for --out"}},
         {"compare: no shared channel", "compare", nullptr,
          {"compare: ", "share no channel name; pass --channel NAME"}},
+        {"sweep: --param without a range", "sweep", nullptr,
+         {"--param 'HN.kl1': expected NAME=LO:HI:N [UNIT] or NAME=LO:HI [UNIT]"}, {"--param", "HN.kl1"}},
+        {"sweep: --param not a number", "sweep", nullptr, {"--param 'HN.kl1=two:3:2': LO is not a number"},
+         {"--param", "HN.kl1=two:3:2"}},
+        {"sweep: --param unknown parameter", "sweep", nullptr, {kModel + ": no parameter 'HN.kl9' to set"},
+         {"--param", "HN.kl9=2:3:2"}},
+        {"sweep: 10^9-sample grid", "sweep", nullptr,
+         {"sweep: the --param grid has 100000 x 10000 points, more than 1e7 samples; expected at most 1e7"},
+         {"--param", "HN.kl1=2:3:100000 N m/deg", "--param", "HN.c=0.03:0.06:10000 N m s/deg"}},
+        {"sweep: 10^9 Monte Carlo samples", "sweep", nullptr,
+         {"--samples: Value 1000000000 not in range 1 to 10000000"},
+         {"--samples", "1000000000", "--param", "HN.kl1=2:3 N m/deg"}},
         {"baseline: expected.json not JSON", "baseline",
          [&](auto, auto c) { writeText(c / "expected.json", "{ \"variants\": [ 1, "); },
          {"cases/biosid-lateral-hnp/expected.json: not valid JSON:"}},
@@ -229,6 +241,7 @@ TEST_P(BadInputTest, OneLineErrorNonZeroExitNothingWritten) {
     if (b.verb == "run-outfile") args = {"run", caseArg, "--variant", "sim2", "--out", "out/report.txt"};
     if (b.verb == "simulate") args = {"simulate", caseArg, "--out", "out/sim.csv"};
     if (b.verb == "simulate-nodir") args = {"simulate", caseArg, "--out", "nodir/out.csv"};
+    if (b.verb == "sweep") args = {"sweep", caseArg, "--variant", "sim2", "--out", "out/sweep", "--no-plot", "--jobs", "2"};
     if (b.verb == "baseline") args = {"baseline", caseArg, "--out", "out/report", "--jobs", "2"};
     if (b.verb == "compare") {
         writeText(tree.root() / "a.csv", "time [s],x [m],y [m]\n0,0,0\n1,1,1\n");
