@@ -15,15 +15,18 @@ void simulateCase(benchmark::State& st, const CaseSpec* cs) {
     const ModelSpec m = cs->modelFor(v);
     const BaseDrive drive = loadDrive(*cs);
     SimbodyModel model(m, drive);
-    double evals = 0, sims = 0;
+    double evals = 0, outEvals = 0, sims = 0;
     for (auto _ : st) {
         SimulationStats stats;
         Series s = simulate(model, cs->sim, cs->channels, &stats);
         benchmark::DoNotOptimize(s.channels.data());
         evals += stats.evaluations;
+        outEvals += stats.output_evaluations;
         sims += 1;
     }
     setCounters(st, sims * cs->sim.t_end, evals, sims);
+    // Realizations for the output (spline checks, samples near a law's kink).
+    st.counters["output_evals_per_sim"] = sims > 0 ? outEvals / sims : 0;
 }
 
 void buildCase(benchmark::State& st, const CaseSpec* cs) {

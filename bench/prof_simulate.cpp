@@ -29,8 +29,9 @@ int main(int argc, char** argv) {
         s = simulate(model, cs.sim, cs.channels, &st);
         total += st.wall_seconds;
     }
-    std::printf("%s [%s] %s %g: %d run(s), %d steps, %d evaluations, %.3f ms per run\n", cs.id.c_str(),
-                v.c_str(), cs.sim.integrator.c_str(), cs.sim.accuracy, n, st.steps, st.evaluations, 1e3 * total / n);
+    std::printf("%s [%s] %s %g: %d run(s), %d steps, %d evaluations + %d for the output, %.3f ms per run\n",
+                cs.id.c_str(), v.c_str(), cs.sim.integrator.c_str(), cs.sim.accuracy, n, st.steps, st.evaluations,
+                st.output_evaluations, 1e3 * total / n);
     if (argc > 6) {
         std::vector<CsvOutColumn> cols;
         cols.push_back({"time", "s", &s.t});

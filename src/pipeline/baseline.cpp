@@ -1,4 +1,5 @@
 #include "pipeline/baseline.h"
+#include "score/iso18571.h"
 
 #include <cmath>
 #include <cstdio>
@@ -105,17 +106,31 @@ BaselineCheck checkBaseline(const json& result, const json& expected) {
                                             " (baseline: " + (e.at("ok").get<bool>() ? "ran" : "failed") + ")");
         if (!g.at("ok").get<bool>()) continue;
         std::map<std::string, const json*> gs;
-        for (const auto& s : g.at("scores")) gs[s.at("channel").get<std::string>()] = &s.at("iso18571");
+        std::map<std::string, double> gsamples;
+        for (const auto& s : g.at("scores")) {
+            gs[s.at("channel").get<std::string>()] = &s.at("iso18571");
+            if (s.contains("samples")) gsamples[s.at("channel").get<std::string>()] = getNum(s.at("samples"));
+        }
         for (auto s = e.at("scores").begin(); s != e.at("scores").end(); ++s) {
             if (!gs.count(s.key())) {
                 check(false, name + " " + s.key() + ": no score in this run");
                 continue;
             }
+            // The phase score moves in steps of one sample of shift (a
+            // correlation peak between two samples may flip to its
+            // neighbour): one step more for it and its weight of it in the
+            // total.
+            const Iso18571Settings iso;
+            const double samples = gsamples.count(s.key()) ? gsamples[s.key()] : 0;
+            const double phaseStep = samples > 0 ? iso.kP / (iso.max_shift_fraction * samples) : 0;
             for (const char* part : {"total", "corridor", "phase", "magnitude", "slope"}) {
                 const double a = getNum(gs[s.key()]->at(part)), b = getNum(s.value().at(part));
+                const double t = scoreTol + (std::string(part) == "phase"   ? phaseStep
+                                             : std::string(part) == "total" ? iso.w_phase * phaseStep
+                                                                            : 0.0);
                 std::snprintf(buf, sizeof buf, "%s %s ISO 18571 %s %.4f (baseline %.4f, tol %.4f)", name.c_str(),
-                              s.key().c_str(), part, a, b, scoreTol);
-                check(near(a, b, scoreTol), buf);
+                              s.key().c_str(), part, a, b, t);
+                check(near(a, b, t), buf);
             }
         }
         const json& gk = g.at("key_values");
@@ -133,12 +148,18 @@ BaselineCheck checkBaseline(const json& result, const json& expected) {
                 check(near(a, b, vt), buf);
                 const std::string tp = std::string(part) + "_time_ms";
                 const double ta = getNum(gk[k.key()].at(tp)), tb = getNum(k.value().at(tp));
-                // A flat channel's extreme can sit anywhere: only check times of
-                // extremes that stand out from the tolerance.
+                // An extreme's time is defined only to its spread (the span of
+                // samples within 0.1 % of the largest magnitude of it: a plateau,
+                // two near-equal peaks): the tolerance grows by it (this run's
+                // or the baseline's, the larger; older baselines have none).
+                const std::string sp = std::string(part) + "_spread_ms";
+                double spread = gk[k.key()].contains(sp) ? getNum(gk[k.key()].at(sp)) : 0;
+                if (k.value().contains(sp)) spread = std::max(spread, getNum(k.value().at(sp)));
+                if (!std::isfinite(spread)) spread = 0;
                 if (std::abs(b) > 10 * vt) {
                     std::snprintf(buf, sizeof buf, "%s %s %s time %.2f ms (baseline %.2f, tol %.2f)", name.c_str(),
-                                  k.key().c_str(), part, ta, tb, timeTol);
-                    check(near(ta, tb, timeTol), buf);
+                                  k.key().c_str(), part, ta, tb, timeTol + spread);
+                    check(near(ta, tb, timeTol + spread), buf);
                 }
             }
         }

@@ -326,10 +326,24 @@ json makeResultJson(const CaseResult& r) {
                     if (c.values[k] > c.values[imax]) imax = k;
                     if (c.values[k] < c.values[imin]) imin = k;
                 }
+                // Spread: the time span of the samples within 0.1 % of the
+                // channel's largest magnitude of the extreme (the regression
+                // tolerance's scale): the extreme's time is defined only to it
+                // (a plateau, a flat top, two near-equal peaks).
+                double big = 0;
+                for (double x : c.values) big = std::max(big, std::abs(x));
+                double t0x = HUGE_VAL, t1x = -HUGE_VAL, t0n = HUGE_VAL, t1n = -HUGE_VAL;
+                for (size_t k = 0; k < c.values.size(); ++k) {
+                    const double tk = v.series.t[k];
+                    if (c.values[imax] - c.values[k] <= 1e-3 * big) t0x = std::min(t0x, tk), t1x = std::max(t1x, tk);
+                    if (c.values[k] - c.values[imin] <= 1e-3 * big) t0n = std::min(t0n, tk), t1n = std::max(t1n, tk);
+                }
                 keys[c.name] = {{"unit", c.unit}, {"max", num(toDisplay(c.values[imax], c.unit))},
                                 {"max_time_ms", num(v.series.t[imax] * 1e3)},
+                                {"max_spread_ms", num((t1x - t0x) * 1e3)},
                                 {"min", num(toDisplay(c.values[imin], c.unit))},
-                                {"min_time_ms", num(v.series.t[imin] * 1e3)}};
+                                {"min_time_ms", num(v.series.t[imin] * 1e3)},
+                                {"min_spread_ms", num((t1n - t0n) * 1e3)}};
             }
         jv["key_values"] = keys;
         vars.push_back(jv);

@@ -14,14 +14,15 @@ using namespace SimTK;
 
 namespace {
 
-// The integrator's step ends, flat: time, q, u, qdot, udot and the
-// joint-law history of every step end.
+// The integrator's step ends, flat: time, q, u, qdot, udot, the joint-law
+// history and the step-end channel values y of every step end; ml/mr: the
+// channels' spline slopes at each step end, left and right of it.
 struct StepTable {
     int nq = 0, nu = 0, nh = 0;
-    std::vector<double> t, q, u, qd, ud, h;
+    std::vector<double> t, q, u, qd, ud, h, y, ml, mr;
     void clear(int nq_, int nu_, int nh_) {
         nq = nq_; nu = nu_; nh = nh_;
-        t.clear(); q.clear(); u.clear(); qd.clear(); ud.clear(); h.clear();
+        t.clear(); q.clear(); u.clear(); qd.clear(); ud.clear(); h.clear(); y.clear();
     }
     size_t size() const { return t.size(); }
 };
@@ -66,6 +67,42 @@ double hermite(double y0, double y1, double d0, double d1, double h, double tau)
 
 }  // namespace
 
+// Slopes at the knots (t_i, y_i), i < n, of the not-a-knot cubic spline
+// (de Boor; MATLAB's spline): fourth order on uneven knots. Fewer than four
+// knots: the line or parabola through them.
+void calcSplineSlopes(const double* t, const double* y, int n, double* m) {
+    if (n < 2) {
+        if (n == 1) m[0] = 0;
+        return;
+    }
+    std::vector<double> h(n - 1), d(n - 1);
+    for (int i = 0; i + 1 < n; ++i) h[i] = t[i + 1] - t[i], d[i] = (y[i + 1] - y[i]) / h[i];
+    if (n == 2) {
+        m[0] = m[1] = d[0];
+        return;
+    }
+    if (n == 3) {
+        const double c = (d[1] - d[0]) / (h[0] + h[1]);
+        m[0] = d[0] - c * h[0], m[1] = d[0] + c * h[0], m[2] = d[1] + c * h[1];
+        return;
+    }
+    // Tridiagonal rows a m[i-1] + b m[i] + c m[i+1] = r, solved by Thomas.
+    std::vector<double> a(n), b(n), c(n), r(n);
+    const double x0 = h[0] + h[1], xn = h[n - 2] + h[n - 3];
+    b[0] = h[1], c[0] = x0, r[0] = ((h[0] + 2 * x0) * h[1] * d[0] + h[0] * h[0] * d[1]) / x0;
+    for (int i = 1; i + 1 < n; ++i)
+        a[i] = h[i], b[i] = 2 * (h[i - 1] + h[i]), c[i] = h[i - 1], r[i] = 3 * (h[i] * d[i - 1] + h[i - 1] * d[i]);
+    a[n - 1] = xn, b[n - 1] = h[n - 3],
+    r[n - 1] = (h[n - 2] * h[n - 2] * d[n - 3] + (2 * xn + h[n - 2]) * h[n - 3] * d[n - 2]) / xn;
+    for (int i = 1; i < n; ++i) {
+        const double w = a[i] / b[i - 1];
+        b[i] -= w * c[i - 1], r[i] -= w * r[i - 1];
+    }
+    m[n - 1] = r[n - 1] / b[n - 1];
+    for (int i = n - 2; i >= 0; --i) m[i] = (r[i] - c[i] * m[i + 1]) / b[i];
+}
+
+
 Series simulate(SimbodyModel& model, const SimulationSettings& settings,
                 const std::vector<ChannelSpec>& channels, SimulationStats* stats) {
     const auto wall0 = std::chrono::steady_clock::now();
@@ -84,7 +121,20 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     std::vector<double> hist = model.getHistory(s0);
     steps.clear(s0.getNQ(), s0.getNU(), static_cast<int>(hist.size()));
     const int nq = steps.nq, nu = steps.nu, nh = steps.nh;
+    // Channels that need a realized state (level >= 0) are read at the step
+    // ends, where the integrator has realized the state through
+    // Acceleration anyway, and splined between them; those that read only t,
+    // q, u and the history (level -1: joint laws, the input) are read at
+    // each output time from the interpolated state.
+    std::vector<int> level(channels.size());
+    std::vector<size_t> atSteps;
+    for (size_t c = 0; c < channels.size(); ++c) {
+        level[c] = model.findChannelLevel(channels[c]);
+        if (level[c] >= 0) atSteps.push_back(c);
+    }
+    const size_t nc = atSteps.size();
     auto record = [&](const State& s) {
+        for (size_t c : atSteps) steps.y.push_back(model.calcChannel(s, channels[c]));
         steps.t.push_back(s.getTime());
         const Vector &q = s.getQ(), &u = s.getU(), &qd = s.getQDot(), &ud = s.getUDot();
         for (int i = 0; i < nq; ++i) steps.q.push_back(q[i]), steps.qd.push_back(qd[i]);
@@ -148,23 +198,44 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     for (size_t k = 0; k < n; ++k) out.t[k] = static_cast<double>(k) * settings.output_dt;
     for (const auto& ch : channels) out.channels.push_back({ch.name, ch.unit, ch.si_unit, std::vector<double>(n)});
 
-    // Each sample is realized only as far as its channels need, in order of
-    // their stage (-1: read from t, q, u and the history alone).
-    std::vector<int> level(channels.size());
-    for (size_t c = 0; c < channels.size(); ++c) level[c] = model.findChannelLevel(channels[c]);
-    std::vector<size_t> order(channels.size());
-    for (size_t c = 0; c < order.size(); ++c) order[c] = c;
-    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return level[a] < level[b]; });
-    const Stage stages[3] = {Stage::Position, Stage::Velocity, Stage::Acceleration};
+    // Spline slopes of the step-end channels, one spline per smooth stretch
+    // of the input (between its corners, where the steps end): across a
+    // corner a channel's slope may jump.
+    const size_t ns = steps.size();
+    steps.ml.assign(ns * nc, 0.0);
+    steps.mr.assign(ns * nc, 0.0);
+    if (nc) {
+        std::vector<size_t> cuts{0};
+        size_t si = 0;
+        for (size_t k = 1; k + 1 < ns; ++k) {
+            while (si < stops.size() && stops[si] < steps.t[k] - 1e-12) ++si;
+            if (si < stops.size() && std::abs(stops[si] - steps.t[k]) <= 1e-12) cuts.push_back(k);
+        }
+        cuts.push_back(ns - 1);
+        std::vector<double> yc, mc;
+        for (size_t g = 0; g + 1 < cuts.size(); ++g) {
+            const size_t k0 = cuts[g], m = cuts[g + 1] - k0 + 1;
+            yc.resize(m), mc.resize(m);
+            for (size_t c = 0; c < nc; ++c) {
+                for (size_t i = 0; i < m; ++i) yc[i] = steps.y[(k0 + i) * nc + c];
+                calcSplineSlopes(&steps.t[k0], yc.data(), static_cast<int>(m), mc.data());
+                for (size_t i = 0; i < m; ++i) {
+                    if (i + 1 < m) steps.mr[(k0 + i) * nc + c] = mc[i];
+                    if (i > 0) steps.ml[(k0 + i) * nc + c] = mc[i];
+                }
+            }
+        }
+    }
+    std::vector<size_t> atSamples;
+    for (size_t c = 0; c < channels.size(); ++c)
+        if (level[c] < 0) atSamples.push_back(c);
+    std::vector<size_t> slot(channels.size(), 0);
+    int topLevel = -1;
+    for (size_t i = 0; i < nc; ++i) slot[atSteps[i]] = i, topLevel = std::max(topLevel, level[atSteps[i]]);
 
     State sk = s0;
-    const size_t ns = steps.size();
-    size_t j = 1;
-    for (size_t k = 0; k < n; ++k) {
-        const double t = out.t[k];
-        while (j < ns - 1 && steps.t[j] < t) ++j;
-        const size_t a = j - 1, b = j;
-        const double h = steps.t[b] - steps.t[a], tau = std::clamp(t - steps.t[a], 0.0, h);
+    auto setState = [&](size_t a, size_t b, double t, double tau) {
+        const double h = steps.t[b] - steps.t[a];
         sk.setTime(t);
         Vector& q = sk.updQ();
         for (int i = 0; i < nq; ++i)
@@ -176,16 +247,62 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
             hist.assign(steps.h.begin() + static_cast<long>(b * nh), steps.h.begin() + static_cast<long>((b + 1) * nh));
             model.setHistory(sk, hist);
         }
+    };
+    auto realizeState = [&](int lvl) {
         sys.realize(sk, Stage::Time);
         sys.prescribe(sk);
-        int done = -1;
-        for (size_t c : order) {
-            if (level[c] > done) {
-                sys.realize(sk, stages[level[c]]);
-                done = level[c];
-            }
-            out.channels[c].values[k] = model.calcChannel(sk, channels[c]);
+        const Stage stages[3] = {Stage::Position, Stage::Velocity, Stage::Acceleration};
+        if (lvl >= 0) sys.realize(sk, stages[lvl]);
+    };
+    auto splineAt = [&](size_t a, size_t b, size_t i, double tau) {
+        return hermite(steps.y[a * nc + i], steps.y[b * nc + i], steps.mr[a * nc + i], steps.ml[b * nc + i],
+                       steps.t[b] - steps.t[a], tau);
+    };
+
+    // Each step's splines are checked at its midpoint against the channels
+    // of the realized interpolated state; a step where one misses by more
+    // than 0.01 % of that channel's largest magnitude (ten times inside the
+    // regression tolerance; a joint law's kink inside the step does that) is
+    // realized at every output time in it instead.
+    std::vector<char> realizeStep(ns, 0);
+    int outputRealizations = 0;
+    if (nc) {
+        std::vector<double> tol(nc, 0.0);
+        for (size_t k = 0; k < ns; ++k)
+            for (size_t i = 0; i < nc; ++i) tol[i] = std::max(tol[i], std::abs(steps.y[k * nc + i]));
+        for (double& v : tol) v = 1e-4 * v + 1e-300;
+        size_t k = 0;
+        for (size_t b = 1; b < ns; ++b) {
+            const size_t a = b - 1;
+            while (k < n && out.t[k] <= steps.t[a]) ++k;
+            if (k >= n || out.t[k] >= steps.t[b]) continue;  // no output time strictly inside
+            const double h = steps.t[b] - steps.t[a];
+            setState(a, b, steps.t[a] + h / 2, h / 2);
+            realizeState(topLevel);
+            ++outputRealizations;
+            for (size_t i = 0; i < nc && !realizeStep[b]; ++i)
+                if (std::abs(model.calcChannel(sk, channels[atSteps[i]]) - splineAt(a, b, i, h / 2)) > tol[i])
+                    realizeStep[b] = 1;
         }
+    }
+
+    size_t j = 1;
+    for (size_t k = 0; k < n; ++k) {
+        const double t = out.t[k];
+        while (j < ns - 1 && steps.t[j] < t) ++j;
+        const size_t a = j - 1, b = j;
+        const double tau = std::clamp(t - steps.t[a], 0.0, steps.t[b] - steps.t[a]);
+        const bool realize = realizeStep[b] && tau > 0 && tau < steps.t[b] - steps.t[a];
+        if (!realize)
+            for (size_t c : atSteps) out.channels[c].values[k] = splineAt(a, b, slot[c], tau);
+        if (atSamples.empty() && !realize) continue;
+        setState(a, b, t, tau);
+        if (realize) {
+            realizeState(topLevel);
+            ++outputRealizations;
+            for (size_t c : atSteps) out.channels[c].values[k] = model.calcChannel(sk, channels[c]);
+        }
+        for (size_t c : atSamples) out.channels[c].values[k] = model.calcChannel(sk, channels[c]);
     }
     // Unwrap angles so a rotation through +/-180 deg stays continuous.
     for (size_t c = 0; c < channels.size(); ++c) {
@@ -199,6 +316,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     if (stats) {
         stats->steps = integ->getNumStepsTaken();
         stats->evaluations = integ->getNumRealizations();
+        stats->output_evaluations = outputRealizations;
         stats->wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     }
     return out;

@@ -36,13 +36,27 @@ public:
 
 struct SimulationStats {
     int steps = 0;
-    int evaluations = 0;  // realizations of the system's derivatives
+    int evaluations = 0;         // realizations of the system's derivatives by the integrator
+    int output_evaluations = 0;  // realizations for the output (interpolation checks, kinks)
     double wall_seconds = 0;
 };
+
+// Slopes at the knots (t_i, y_i), i < n, of the not-a-knot cubic spline
+// through them (fourth order on uneven knots; exact for a cubic). Fewer
+// than four knots: the line or parabola through them. The output channels
+// are splined between the integrator's step ends with it.
+void calcSplineSlopes(const double* t, const double* y, int n, double* m);
 
 // Simulates `model` (already built, reusable) from t = 0 to settings.t_end
 // and samples `channels` every settings.output_dt. Angle channels are
 // unwrapped (continuous through +/-pi).
+// Output: channels that read only t, q, u and the law history are computed
+// at each output time from the cubic-Hermite-interpolated state; the others
+// are read at the step ends (realized by the integrator anyway) and splined
+// between them, one spline per stretch between the input's corners. Each
+// step's splines are checked at its midpoint against the realized state; a
+// step that misses by more than 0.01 % of a channel's peak (a law's kink
+// inside it) is realized at each of its output times.
 Series simulate(SimbodyModel& model, const SimulationSettings& settings,
                 const std::vector<ChannelSpec>& channels, SimulationStats* stats = nullptr);
 

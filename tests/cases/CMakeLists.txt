@@ -15,3 +15,6 @@ endforeach()
 # The sources' qualitative findings, reproduced (seed 001 parametric study,
 # seed 003 energy-dissipation study).
 neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline)
+
+# The regression check's own rules (peak-time spread, phase-score step).
+neckval_add_test(test_baseline_check test_baseline_check.cpp LIBS neckval_pipeline)

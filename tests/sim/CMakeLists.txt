@@ -6,3 +6,5 @@ neckval_add_test(test_dejager_energy test_dejager_energy.cpp LIBS neckval_sim ne
 neckval_add_test(test_energy_models test_energy_models.cpp LIBS neckval_io neckval_model)
 # The base_rotation effect's prescribed pitch against its closed form.
 neckval_add_test(test_base_rotation test_base_rotation.cpp LIBS neckval_diagnose neckval_io)
+# Every case's declared accuracy against a 1e-9 solution (about 15 s), and the output spline.
+neckval_add_test(test_declared_accuracy test_declared_accuracy.cpp LIBS neckval_sim neckval_io)
