@@ -292,12 +292,28 @@ std::vector<CaseResult> runCases(const std::vector<CaseRequest>& requests, int j
             tasks.emplace_back(c, v);
         }
     }
+    // Longest first (estimated by bodies x simulated time), so that no
+    // worker is left with a 10-body run while the others idle; each result
+    // goes to its own slot, so the order cannot change a result.
+    std::vector<double> cost(tasks.size(), 0.0);
+    for (size_t i = 0; i < tasks.size(); ++i) {
+        const CaseSpec& cs = results[tasks[i].first].spec;
+        try {
+            const auto& v = results[tasks[i].first].variants[tasks[i].second].variant;
+            cost[i] = static_cast<double>(cs.modelFor(v).bodies.size()) * cs.sim.t_end;
+        } catch (...) {  // an unknown variant fails in runVariant, with its message
+        }
+    }
+    std::vector<size_t> order(tasks.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
     std::atomic<size_t> next{0};
     std::mutex mu;
     std::exception_ptr error;
     int done = 0;
     auto worker = [&] {
-        for (size_t i; (i = next++) < tasks.size();) {
+        for (size_t o; (o = next++) < tasks.size();) {
+            const size_t i = order[o];
             CaseResult& cr = results[tasks[i].first];
             VariantResult& slot = cr.variants[tasks[i].second];
             try {

@@ -120,7 +120,7 @@ TEST_F(CaseErrors, MissingRequiredKey) {
 }
 
 TEST_F(CaseErrors, WrongType) {
-    const int line = edit(casePath_, "accuracy = 1e-7", "accuracy = \"1e-7\"");
+    const int line = edit(casePath_, "accuracy = 1e-4", "accuracy = \"1e-4\"");
     const auto m = loadError();
     EXPECT_HAS(m, at(casePath_, line) + "simulation.accuracy: is a string; expected a number");
 }
@@ -185,7 +185,7 @@ TEST_F(CaseErrors, BadIntegratorName) {
 }
 
 TEST_F(CaseErrors, TomlSyntaxError) {
-    const int line = edit(casePath_, "accuracy = 1e-7", "accuracy = = 1e-7");
+    const int line = edit(casePath_, "accuracy = 1e-4", "accuracy = = 1e-4");
     const auto m = loadError();
     EXPECT_HAS(m, at(casePath_, line) + "TOML syntax error");
 }

@@ -20,7 +20,7 @@ TEST(NumericalFailure, BadVariantFailsAloneAndTheReportSaysSo) {
     ScratchTree tree("numerical_failure");
     const fs::path c = tree.addCase("biosid-lateral-hnp");
     // The unmodified case, at the same max_steps, is the control.
-    ASSERT_TRUE(replaceOnce(c / "case.toml", "accuracy = 1e-7", "accuracy = 1e-7\nmax_steps = 5000"));
+    ASSERT_TRUE(replaceOnce(c / "case.toml", "accuracy = 1e-4", "accuracy = 1e-4\nmax_steps = 5000"));
     const neckval::CaseSpec control = neckval::loadCase(c.string());
     const auto controlResults = neckval::runCases({{control, {}}}, 2);
     const json controlJson = neckval::makeResultJson(controlResults.front());
