@@ -165,8 +165,8 @@ void addSweepVerb(CLI::App& app) {
             const std::string pid = std::to_string(::getpid());
             const std::string png = (fs::path(*out) / "sweep.png").string(), pngTmp = png + ".tmp." + pid;
             const std::string gp = (fs::path(*out) / "sweep.gp").string(), gpTmp = gp + ".run.tmp." + pid;
-            writeFileAtomic(gp, sweepGnuplotScript(plan, names, csvPath, png));
-            std::ofstream(gpTmp, std::ios::binary | std::ios::trunc) << sweepGnuplotScript(plan, names, csvPath, pngTmp);
+            writeFileAtomic(gp, sweepGnuplotScript(plan, names, csvPath, png, rows));
+            std::ofstream(gpTmp, std::ios::binary | std::ios::trunc) << sweepGnuplotScript(plan, names, csvPath, pngTmp, rows);
             const std::string cmdline = "gnuplot \"" + gpTmp + "\" 2>&1";
             std::error_code ec;
             if (FILE* p = popen(cmdline.c_str(), "r")) {

@@ -212,16 +212,41 @@ std::string formatSweepCsv(const CaseSpec& cs, const std::string& variant, const
 }
 
 std::string sweepGnuplotScript(const SweepPlan& plan, const std::vector<std::string>& output_names,
-                               const std::string& csv_path, const std::string& png_path) {
-    const size_t np = plan.params.size(), no = output_names.size();
+                               const std::string& csv_path, const std::string& png_path,
+                               const std::vector<SweepRow>& rows) {
+    const size_t np = plan.params.size();
+    // Outputs the sweep does not move (the input pulse's own channels, say)
+    // carry no sensitivity: left out of the plot, named in its note.
+    std::vector<size_t> shown;
+    std::string constant;
+    for (size_t o = 0; o < output_names.size(); ++o) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (const auto& r : rows)
+            if (r.ok && o < r.outputs.size() && std::isfinite(r.outputs[o]))
+                lo = std::min(lo, r.outputs[o]), hi = std::max(hi, r.outputs[o]);
+        if (rows.empty() || hi > lo + 1e-9 * std::max(std::abs(lo), std::abs(hi))) shown.push_back(o);
+        else {
+            // "pendulum_accel_max [m/s^2]" -> "pendulum_accel": short enough for the title.
+            std::string b = output_names[o].substr(0, output_names[o].find(' '));
+            for (const char* sfx : {"_max", "_min"})
+                if (b.size() > 4 && b.compare(b.size() - 4, 4, sfx) == 0) b.resize(b.size() - 4);
+            if (("," + constant + ",").find("," + b + ",") == std::string::npos)
+                constant += (constant.empty() ? "" : ",") + b;
+        }
+    }
+    for (size_t i = 0; (i = constant.find(',', i)) != std::string::npos; i += 2) constant.replace(i, 1, ", ");
+    if (shown.empty()) shown.push_back(0);
+    const size_t no = shown.size();
     std::ostringstream os;
     os << "set datafile separator ','\nset datafile commentschars '#'\nset datafile columnheaders\n"
        << "set terminal pngcairo size " << std::max<size_t>(400, 320 * np) << "," << 220 * no
        << " font ',8'\nset output '" << png_path << "'\n"
-       << "set key off\nset multiplot layout " << no << "," << np << "\n";
-    for (size_t o = 0; o < no; ++o)
+       << "set key off\nset multiplot layout " << no << "," << np
+       << (constant.empty() ? std::string() : " title \"constant, not plotted: " + constant + "\" noenhanced")
+       << "\n";
+    for (size_t o : shown)
         for (size_t p = 0; p < np; ++p) {
-            const std::string xl = plan.params[p].name + (plan.params[p].unit.empty() ? "" : " [" + plan.params[p].unit + "]");
+            const std::string xl = plan.params[p].name + " [" + (plan.params[p].unit.empty() ? "SI" : plan.params[p].unit) + "]";
             os << "set xlabel \"" << xl << "\" noenhanced\nset ylabel \"" << output_names[o] << "\" noenhanced\n"
                << "plot '" << csv_path << "' using " << (3 + p) << ":" << (3 + np + o)
                << " with points pt 7 ps 0.4\n";

@@ -61,9 +61,11 @@ std::vector<SweepRow> runSweep(const CaseSpec& cs, const CsvTable* reference, co
 // The table: one line per sample (index, ok, parameters, outputs), %.10g.
 std::string formatSweepCsv(const CaseSpec& cs, const std::string& variant, const SweepPlan& plan,
                            const std::vector<std::string>& output_names, const std::vector<SweepRow>& rows);
-// A gnuplot script drawing every output against every parameter from the
-// CSV at csv_path into png_path.
+// A gnuplot script drawing every output that the sweep moves (in `rows`)
+// against every parameter from the CSV at csv_path into png_path; the
+// constant outputs are named in the plot's title.
 std::string sweepGnuplotScript(const SweepPlan& plan, const std::vector<std::string>& output_names,
-                               const std::string& csv_path, const std::string& png_path);
+                               const std::string& csv_path, const std::string& png_path,
+                               const std::vector<SweepRow>& rows);
 
 }  // namespace neckval
