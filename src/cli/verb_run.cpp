@@ -62,7 +62,7 @@ void addRunVerb(CLI::App& app) {
         // previous one left intact (io/interrupt.h). Before any thread starts.
         const InterruptGuard interrupts(*out);
         if (fs::exists(*out) && !fs::is_directory(*out))
-            throw std::runtime_error(fs::absolute(*out).lexically_normal().string() +
+            throw std::runtime_error(reportDirPath(*out) +
                                      ": exists and is not a folder; expected a report folder for --out");
         const auto caseDirs = *all ? listCaseDirs(findCasesDir()) : *dirs;
         if (caseDirs.empty()) throw std::runtime_error("run: no case folders found");
@@ -116,7 +116,7 @@ void addRunVerb(CLI::App& app) {
         } catch (const Interrupted&) {
             awaitInterruptExit();  // the signal thread reports and exits
         }
-        const fs::path target = fs::absolute(*out).lexically_normal();
+        const fs::path target = reportDirPath(*out);
         std::cerr << "neckval run: report in " << (target / "index.html").string() << " ("
                   << summary.wall_seconds << " s)\n";
         if (failed) throw std::runtime_error(std::to_string(failed) + " simulation(s) failed; see the report");

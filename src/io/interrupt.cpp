@@ -43,7 +43,7 @@ bool processAlive(pid_t pid) {
 }  // namespace
 
 std::vector<std::string> cleanStaleStaging(const std::string& dir) {
-    const fs::path target = fs::absolute(dir).lexically_normal();
+    const fs::path target = reportDirPath(dir);
     const std::string base = target.filename().string();
     std::vector<std::string> said;
     std::error_code ec;
@@ -93,8 +93,15 @@ std::mutex& reportMutex() {
 
 void markReportSwapped() { g_swapped = true; }
 
+std::string reportDirPath(const std::string& dir) {
+    fs::path p = fs::absolute(dir).lexically_normal();
+    // "DIR/" normalises to "DIR/": its staging would land inside DIR.
+    if (!p.has_filename() && p.has_parent_path()) p = p.parent_path();
+    return p.string();
+}
+
 std::string reportStagingPath(const std::string& dir) {
-    const fs::path target = fs::absolute(dir).lexically_normal();
+    const fs::path target = reportDirPath(dir);
     return target.string() + ".partial." + std::to_string(::getpid());
 }
 
@@ -107,7 +114,7 @@ struct InterruptGuard::Impl {
 
 InterruptGuard::InterruptGuard(const std::string& out_dir, const std::string& what, const std::string& marker)
     : impl_(new Impl) {
-    impl_->dir = fs::absolute(out_dir).lexically_normal().string();
+    impl_->dir = reportDirPath(out_dir);
     impl_->what = what;
     impl_->marker = marker;
     sigemptyset(&impl_->set);
@@ -150,7 +157,7 @@ InterruptGuard::~InterruptGuard() {
 }
 
 SwapLock::SwapLock(const std::string& dir) {
-    const fs::path parent = fs::absolute(dir).lexically_normal().parent_path();
+    const fs::path parent = fs::path(reportDirPath(dir)).parent_path();
     fd_ = ::open(parent.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd_ < 0)
         throw std::runtime_error(parent.string() + ": cannot open the report's parent folder to lock it: " +

@@ -41,7 +41,9 @@ std::mutex& reportMutex();
 // Set by the report writer (under reportMutex) once DIR holds the new report.
 void markReportSwapped();
 
-// DIR.partial.<pid> for the absolute, normalised DIR.
+// DIR absolute and normalised, without a trailing '/'.
+std::string reportDirPath(const std::string& dir);
+// DIR.partial.<pid> for reportDirPath(DIR).
 std::string reportStagingPath(const std::string& dir);
 
 // Removes DIR.partial.<pid> folders and DIR/*.tmp.<pid> files of processes

@@ -612,7 +612,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
 
 void writeReport(const std::vector<CaseResult>& results, const std::string& dir, RunSummary summary,
                  const std::function<void(const std::string&)>& progress) {
-    const fs::path target = fs::absolute(dir).lexically_normal();
+    const fs::path target = reportDirPath(dir);
     const fs::path staging = reportStagingPath(target.string());
     // io/interrupt.h: an interrupt waits for this lock, the writer sees the
     // flag between files and drops its staging folder; the swap itself runs

@@ -157,6 +157,19 @@ TEST_F(Interrupt, SigintDuringASweepKeepsThePreviousSweep) {
     EXPECT_TRUE(snapshot(tree_.root() / "sw") == before) << "the previous sweep changed";
 }
 
+TEST_F(Interrupt, OutWithATrailingSlashReplacesThePreviousReport) {
+    // "report/" once staged inside the report and failed to swap it.
+    const CliResult r = runNeckval({"run", "cases/biosid-lateral-hnp", "--variant", "sim1", "--out", "report/"},
+                                   tree_.root(), "slash");
+    EXPECT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(leftovers(tree_.root()).empty()) << leftovers(tree_.root()).front();
+    expectReadableReport(tree_.root() / "report");
+    const auto j = nlohmann::json::parse(readText(tree_.root() / "report/biosid-lateral-hnp/result.json"));
+    EXPECT_EQ(j["variants"][0]["name"], "sim1");
+    for (const auto& [path, contents] : snapshot(tree_.root() / "report"))
+        EXPECT_EQ(path.find(".partial."), std::string::npos) << path;
+}
+
 TEST_F(Interrupt, TwoConcurrentRunsGiveOneCompleteReport) {
     const Child a = spawnNeckval({"run", "cases/biosid-lateral-hnp", "--out", "report", "--jobs", "1"}, tree_.root(), "a");
     const Child b = spawnNeckval({"run", "cases/biosid-lateral-hnp", "--out", "report", "--jobs", "1"}, tree_.root(), "b");
