@@ -26,4 +26,10 @@ if(MPI_CXX_FOUND AND MPIEXEC_EXECUTABLE)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/compare_jobs.cmake
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(perf_determinism.sweep_threads_vs_mpi2 PROPERTIES LABELS "determinism" TIMEOUT 600)
+  if(NECKVAL_SANITIZE)
+    # OpenMPI's own allocations, suppressed by library name: the full unwind
+    # reaches them (the fast one stops in OpenMPI's frame-pointer-less code).
+    set_tests_properties(perf_determinism.sweep_threads_vs_mpi2 PROPERTIES ENVIRONMENT
+      "LSAN_OPTIONS=fast_unwind_on_malloc=0:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan-openmpi.supp")
+  endif()
 endif()
