@@ -1,4 +1,5 @@
 #include "diagnose/diagnose.h"
+#include "io/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -41,27 +42,6 @@ std::vector<double> residual(const Evaluation& e, const FitTarget& t, size_t c) 
     std::vector<double> r(t.t.size());
     for (size_t k = 0; k < r.size(); ++k) r[k] = e.sim[c][k] - t.ref[c][k];
     return r;
-}
-
-void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& f) {
-    std::atomic<size_t> next{0};
-    std::mutex mu;
-    std::exception_ptr err;
-    auto worker = [&] {
-        for (size_t i; (i = next++) < n;) {
-            try {
-                f(i);
-            } catch (...) {
-                std::lock_guard<std::mutex> l(mu);
-                if (!err) err = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < std::min<int>(jobs, static_cast<int>(n)); ++k) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
-    if (err) std::rethrow_exception(err);
 }
 
 // The effect's time parameter (an onset, the end of a ramp), or -1.

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "io/parallel.h"
 #include "io/param_range.h"
 #include "io/spec_io.h"
 #include "io/units.h"
@@ -307,33 +308,17 @@ std::vector<CaseResult> runCases(const std::vector<CaseRequest>& requests, int j
     std::vector<size_t> order(tasks.size());
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
-    std::atomic<size_t> next{0};
     std::mutex mu;
-    std::exception_ptr error;
     int done = 0;
-    auto worker = [&] {
-        for (size_t o; (o = next++) < tasks.size();) {
-            const size_t i = order[o];
-            CaseResult& cr = results[tasks[i].first];
-            VariantResult& slot = cr.variants[tasks[i].second];
-            try {
-                slot = runVariant(cr.spec, cr.has_reference ? &cr.reference : nullptr, slot.variant, {}, &cr.corridors);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(mu);
-                if (!error) error = std::current_exception();
-                continue;
-            }
-            std::lock_guard<std::mutex> lock(mu);
-            ++done;
-            if (progress) progress(done, static_cast<int>(tasks.size()), cr.spec, slot);
-        }
-    };
-    const int n = std::max(1, std::min<int>(jobs, static_cast<int>(tasks.size())));
-    std::vector<std::thread> pool;
-    for (int k = 1; k < n; ++k) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
+    parallelFor(order.size(), jobs, [&](size_t o) {
+        const size_t i = order[o];
+        CaseResult& cr = results[tasks[i].first];
+        VariantResult& slot = cr.variants[tasks[i].second];
+        slot = runVariant(cr.spec, cr.has_reference ? &cr.reference : nullptr, slot.variant, {}, &cr.corridors);
+        const std::lock_guard<std::mutex> lock(mu);
+        ++done;
+        if (progress) progress(done, static_cast<int>(tasks.size()), cr.spec, slot);
+    });
     return results;
 }
 

@@ -1,4 +1,5 @@
 #include "pipeline/sweep.h"
+#include "io/parallel.h"
 
 #include <algorithm>
 #include <atomic>
@@ -159,30 +160,14 @@ std::vector<SweepRow> runSweep(const CaseSpec& cs, const CsvTable* reference, co
                                const SweepPlan& plan, const std::vector<size_t>& indices, int jobs,
                                const std::function<void(int, int)>& progress) {
     std::vector<SweepRow> rows(indices.size());
-    std::atomic<size_t> next{0};
     std::mutex mu;
-    std::exception_ptr error;
     int done = 0;
-    auto worker = [&] {
-        for (size_t i; (i = next++) < indices.size();) {
-            try {
-                rows[i] = runSweepSample(cs, reference, variant, sampleSets(plan, indices[i]));
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(mu);
-                if (!error) error = std::current_exception();
-                continue;
-            }
-            std::lock_guard<std::mutex> lock(mu);
-            ++done;
-            if (progress) progress(done, static_cast<int>(indices.size()));
-        }
-    };
-    const int n = std::max(1, std::min<int>(jobs, static_cast<int>(indices.size())));
-    std::vector<std::thread> pool;
-    for (int k = 1; k < n; ++k) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
+    parallelFor(indices.size(), jobs, [&](size_t i) {
+        rows[i] = runSweepSample(cs, reference, variant, sampleSets(plan, indices[i]));
+        const std::lock_guard<std::mutex> lock(mu);
+        ++done;
+        if (progress) progress(done, static_cast<int>(indices.size()));
+    });
     return rows;
 }
 

@@ -1,4 +1,5 @@
 #include "report/report.h"
+#include "io/parallel.h"
 
 #include <unistd.h>
 
@@ -361,14 +362,10 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
     // Variants are plotted on `jobs` threads (gnuplot dominates a run's
     // wall time); each writes its own folder, the plot list keeps its order.
     std::vector<std::vector<std::string>> vplots(r.variants.size());
-    std::atomic<size_t> nextVariant{0};
-    std::mutex errMu;
-    std::exception_ptr err;
-    auto worker = [&] {
-        for (size_t i; (i = nextVariant++) < r.variants.size();) {
+    parallelFor(r.variants.size(), jobs, [&](size_t i) {
             const VariantResult& v = r.variants[i];
-            if (!v.ok) continue;
-            try {
+            if (!v.ok) return;
+            {
         const fs::path vd = caseDir / safeName(v.variant);
         fs::create_directories(vd);
         std::vector<CsvOutColumn> cols{{"time", "s", &v.series.t}};
@@ -435,19 +432,8 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
             vplots[i].push_back((fs::path(cs.id) / safeName(v.variant) / (xp.name + ".png")).string());
         }
     
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(errMu);
-                if (!err) err = std::current_exception();
             }
-        }
-    };
-    {
-        std::vector<std::thread> pool;
-        for (int k = 1; k < std::min<int>(jobs, static_cast<int>(r.variants.size())); ++k) pool.emplace_back(worker);
-        worker();
-        for (auto& th : pool) th.join();
-    }
-    if (err) std::rethrow_exception(err);
+    });
     for (auto& vp : vplots) files.plots.insert(files.plots.end(), vp.begin(), vp.end());
     // All variants of a case on one plot per channel (a parameter study at a glance).
     if (r.variants.size() > 1) {
