@@ -23,6 +23,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace neckval {
+
+// A plot script and the files it draws into (renamed into place after it).
+struct PendingPlot {
+    std::string script;
+    std::vector<std::pair<std::filesystem::path, std::filesystem::path>> renames;  // tmp -> final
+};
 namespace {
 
 double toDisplay(double si, const std::string& unit) { return si / parseUnit(unit).to_si; }
@@ -58,8 +64,14 @@ std::string gnuplotEscape(std::string s) {
     return out;
 }
 
-void runGnuplot(const std::string& script_path) {
-    const std::string cmd = "gnuplot \"" + script_path + "\" 2>&1";
+
+void runGnuplot(const std::vector<PendingPlot>& plots) {
+    if (plots.empty()) return;
+    // One gnuplot process for several scripts: starting gnuplot (fonts,
+    // cairo) costs more than drawing one plot; each script begins with reset.
+    std::string cmd = "gnuplot";
+    for (const auto& p : plots) cmd += " \"" + p.script + "\"";
+    cmd += " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     if (!p) throw std::runtime_error("cannot start gnuplot (is gnuplot-nox installed?)");
     std::string out;
@@ -67,10 +79,32 @@ void runGnuplot(const std::string& script_path) {
     while (fgets(buf, sizeof buf, p)) out += buf;
     const int rc = pclose(p);
     if (rc != 0 || !out.empty())
-        throw std::runtime_error("gnuplot failed on " + script_path + ": " + out);
+        throw std::runtime_error("gnuplot failed on " + plots.front().script +
+                                 (plots.size() > 1 ? " (or the " + std::to_string(plots.size() - 1) + " after it)" : "") +
+                                 ": " + out);
+    for (const auto& pl : plots)
+        for (const auto& [from, to] : pl.renames) fs::rename(from, to);
+}
+
+// Plots issued on this thread while a PlotBatch is open wait for it.
+thread_local std::vector<PendingPlot>* tlsBatch = nullptr;
+
+void submitPlot(PendingPlot p) {
+    if (tlsBatch) tlsBatch->push_back(std::move(p));
+    else runGnuplot({p});
 }
 
 }  // namespace
+
+PlotBatch::PlotBatch() : previous_(tlsBatch) { tlsBatch = &plots_; }
+PlotBatch::~PlotBatch() { tlsBatch = previous_; }
+void PlotBatch::draw() {
+    tlsBatch = previous_;
+    std::vector<PendingPlot> plots;
+    plots.swap(plots_);
+    runGnuplot(plots);
+    tlsBatch = &plots_;
+}
 
 // One plot: time [ms] against channel (display unit), with optional
 // reference and overlays; writes base.png and base.svg.
@@ -164,15 +198,15 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
     // Make sure the overlays are inside the view.
     const std::string script = (fs::path(dir) / (base + ".gp")).string();
     std::ostringstream full;
-    full << "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
+    full << "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
          << (fs::path(dir) / (base + ".png.tmp")).string() << "'\n"
          << gp.str() << plot.str() << "\n"
          << "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '"
          << (fs::path(dir) / (base + ".svg.tmp")).string() << "'\nreplot\nunset output\n";
     writeFileAtomic(script, full.str());
-    runGnuplot(script);
-    fs::rename(fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png"));
-    fs::rename(fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg"));
+    submitPlot({script,
+                {{fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png")},
+                 {fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg")}}});
 }
 
 void plotXY(const std::string& dir, const std::string& base, const std::string& title, const std::string& xlabel,
@@ -201,14 +235,14 @@ void plotXY(const std::string& dir, const std::string& base, const std::string& 
     const std::string head = "set grid lc rgb '#dddddd'\nset key outside below\nset xlabel \"" + gnuplotEscape(xlabel) +
                              "\" noenhanced\nset ylabel \"" + gnuplotEscape(ylabel) + "\" noenhanced\nset title \"" +
                              gnuplotEscape(title) + "\" noenhanced\n";
-    full << "set terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
+    full << "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
          << (fs::path(dir) / (base + ".png.tmp")).string() << "'\n" << head << plot.str() << "\n"
          << "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '"
          << (fs::path(dir) / (base + ".svg.tmp")).string() << "'\nreplot\nunset output\n";
     writeFileAtomic(script, full.str());
-    runGnuplot(script);
-    fs::rename(fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png"));
-    fs::rename(fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg"));
+    submitPlot({script,
+                {{fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png")},
+                 {fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg")}}});
 }
 
 namespace {
@@ -366,6 +400,7 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
             const VariantResult& v = r.variants[i];
             if (!v.ok) return;
             {
+        PlotBatch batch;  // this variant's plots: one gnuplot process
         const fs::path vd = caseDir / safeName(v.variant);
         fs::create_directories(vd);
         std::vector<CsvOutColumn> cols{{"time", "s", &v.series.t}};
@@ -431,7 +466,7 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
                    xp.x + " [" + cx.unit + "]", xp.y + " [" + cy.unit + "]", curves, thin);
             vplots[i].push_back((fs::path(cs.id) / safeName(v.variant) / (xp.name + ".png")).string());
         }
-    
+        batch.draw();
             }
     });
     for (auto& vp : vplots) files.plots.insert(files.plots.end(), vp.begin(), vp.end());
@@ -439,6 +474,7 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
     if (r.variants.size() > 1) {
         const fs::path ad = caseDir / "all-variants";
         fs::create_directories(ad);
+        PlotBatch batch;
         for (const auto& ch : cs.channels) {
             std::vector<std::pair<std::string, std::vector<double>>> curves;
             const std::vector<double>* t = nullptr;
@@ -454,6 +490,7 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
                         ch.name + " [" + ch.unit + "]", *t, curves, nullptr, nullptr, "", {});
             files.plots.push_back((fs::path(cs.id) / "all-variants" / (ch.name + ".png")).string());
         }
+        batch.draw();
     }
     writeFileAtomic((caseDir / "result.json").string(), makeResultJson(r).dump(2) + "\n");
     return files;

@@ -29,6 +29,24 @@ struct PlotExtras {
     std::string thin_label = "measured runs";
 };
 
+// While a PlotBatch is open, plotChannel/plotXY on this thread only write
+// their .dat and .gp; draw() runs them all in one gnuplot process (its start
+// costs more than a plot) and renames the pictures into place. Plots still
+// queued when the batch closes without draw() (an exception) are dropped.
+struct PendingPlot;
+class PlotBatch {
+public:
+    PlotBatch();
+    ~PlotBatch();
+    PlotBatch(const PlotBatch&) = delete;
+    PlotBatch& operator=(const PlotBatch&) = delete;
+    void draw();
+
+private:
+    std::vector<PendingPlot> plots_;
+    std::vector<PendingPlot>* previous_;
+};
+
 // One plot of time [ms] against one quantity: curves (display units on the
 // grid t_s), an optional dashed reference on its own grid, overlays.
 // Writes dir/base.png and dir/base.svg (and the .dat and .gp beside them).
