@@ -254,7 +254,9 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
                 c.title = findEffect(id).title;
                 c.cause = findEffect(id).cause;
                 c.fit = fit(p, fo);
-                c.k = static_cast<int>(p.trial().size());
+                // a discrete switch in the pair (base_rotation) still counts as one, as it does alone
+                c.k = static_cast<int>(p.trial().size()) + (first.k - static_cast<int>(first.fit.x.size())) +
+                      (second.k - static_cast<int>(second.fit.x.size()));
                 pairs[q] = c;
                 say("pair " + id + " fitted");
             });
