@@ -387,6 +387,12 @@ json makeResultJson(const CaseResult& r) {
     return j;
 }
 
+namespace {
+// An x-y plot's files: "xy_" + its name, so that an x-y plot named like a
+// channel (NBDL's head_lag) cannot overwrite that channel's plot.
+std::string xyPlotBase(const XYPlotSpec& xp) { return "xy_" + xp.name; }
+}  // namespace
+
 CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int jobs) {
     const CaseSpec& cs = r.spec;
     CaseReportFiles files;
@@ -462,9 +468,9 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
             std::vector<PlotLine> thin;
             for (const auto& run : r.runs)
                 if (run.has(xp.x) && run.has(xp.y)) thin.push_back(line("run", run.column(xp.x).values, run.column(xp.y).values));
-            plotXY(vd.string(), xp.name, xp.title.empty() ? cs.id + ": " + xp.y + " against " + xp.x : xp.title,
+            plotXY(vd.string(), xyPlotBase(xp), xp.title.empty() ? cs.id + ": " + xp.y + " against " + xp.x : xp.title,
                    xp.x + " [" + cx.unit + "]", xp.y + " [" + cy.unit + "]", curves, thin);
-            vplots[i].push_back((fs::path(cs.id) / safeName(v.variant) / (xp.name + ".png")).string());
+            vplots[i].push_back((fs::path(cs.id) / safeName(v.variant) / (xyPlotBase(xp) + ".png")).string());
         }
         batch.draw();
             }
@@ -615,7 +621,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
                 h << "<a href=\"" << esc(p) << ".svg\"><img class=\"thumb\" src=\"" << esc(p) << ".png\" alt=\"" << esc(ch.name) << "\"></a>";
             }
             for (const auto& xp : cs.xy_plots) {
-                const std::string p = cs.id + "/" + safeName(v.variant) + "/" + xp.name;
+                const std::string p = cs.id + "/" + safeName(v.variant) + "/" + xyPlotBase(xp);
                 h << "<a href=\"" << esc(p) << ".svg\"><img class=\"thumb\" src=\"" << esc(p) << ".png\" alt=\"" << esc(xp.name) << "\"></a>";
             }
             h << "<br><small>series: <a href=\"" << esc(cs.id + "/" + safeName(v.variant)) << "/series.csv\">series.csv</a></small></p>\n";

@@ -8,3 +8,5 @@ add_dependencies(test_numerical_failure neckval)
 neckval_add_test(test_interrupt test_interrupt.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(test_interrupt neckval)
 neckval_add_test(test_determinism test_determinism.cpp LIBS neckval_report)
+# The full validation run end to end: every picture index.html shows exists.
+neckval_add_test(test_full_report test_full_report.cpp)
