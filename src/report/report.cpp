@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <thread>
@@ -659,10 +660,24 @@ void writeReport(const std::vector<CaseResult>& results, const std::string& dir,
         fs::remove_all(staging);
         fs::create_directories(staging);
         summary.cases.clear();
+        // Cases side by side (each plots its variants on `jobs` threads too),
+        // the one with most variants first; each writes its own folder.
+        std::vector<size_t> order(results.size());
+        for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return results[a].variants.size() > results[b].variants.size(); });
+        std::mutex progressMu;
+        parallelFor(order.size(), summary.jobs, [&](size_t o) {
+            const CaseResult& r = results[order[o]];
+            throwIfInterrupted();
+            if (progress) {
+                const std::lock_guard<std::mutex> lock(progressMu);
+                progress("writing report for " + r.spec.id);
+            }
+            writeCaseReport(r, staging.string(), summary.jobs);
+        });
         for (const auto& r : results) {
             throwIfInterrupted();
-            if (progress) progress("writing report for " + r.spec.id);
-            writeCaseReport(r, staging.string(), summary.jobs);
             if (summary.per_case) summary.per_case(r, (staging / r.spec.id).string());
             summary.cases.push_back(&r);
         }
