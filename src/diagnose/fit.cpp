@@ -199,7 +199,17 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
     }
     std::vector<std::vector<double>> starts = o.starts;
     if (starts.empty()) starts.push_back(std::vector<double>(n, 0.5));
-    if (o.global) {
+    if (o.global && n == 1) {
+        // Simbody's CMA-ES needs two parameters or more: one is scanned on a
+        // grid of 21 points over its bounds, the best starting the polish.
+        double fBest = HUGE_VAL, uBest = starts.front()[0];
+        for (int k = 0; k <= 20; ++k) {
+            const double uk = k / 20.0;
+            const double f = p.evaluate(p.fromUnit({uk})).objective;
+            if (f < fBest) fBest = f, uBest = uk;
+        }
+        starts.insert(starts.begin(), std::vector<double>{uBest});
+    } else if (o.global) {
         CmaSystem sys(p, static_cast<int>(n));
         SimTK::Optimizer opt(sys, SimTK::CMAES);
         opt.setMaxIterations(o.cma_iterations);

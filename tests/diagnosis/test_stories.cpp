@@ -121,5 +121,33 @@ TEST(Stories, BiosidSim1AgainstSim2NeedsDissipationAndStiffening) {
     EXPECT_GT(after, before + 0.2);
 }
 
+
+TEST(Stories, OneFreeParameterIsCalibratedToo) {
+    // By default sim1 frees one parameter (its stiffness scale; it has no
+    // damping to scale): Simbody's CMA-ES needs two or more, so a single one
+    // is scanned on a grid first (`neckval diagnose --variant sim1` once
+    // stopped with a CMA-ES range error).
+    const CaseSpec cs = loadCase(kSrc + "/cases/biosid-lateral-hnp");
+    const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
+    std::vector<std::pair<std::string, std::vector<double>>> chans;
+    for (const auto& col : ref.columns) chans.push_back({col.name, col.values});
+    DiagnoseOptions o;
+    o.jobs = 2;
+    o.windows = 0;
+    o.quick = true;
+    o.effects = {"hysteresis"};
+    const DiagnosisResult r = diagnose(cs, "sim1", ref.time(), chans, "sim2 stand-in", o);
+    const ModelCandidate *nominal = nullptr, *recal = nullptr;
+    for (const auto& m : r.candidates) {
+        if (m.id == "nominal") nominal = &m;
+        if (m.id == "recalibrate") recal = &m;
+    }
+    ASSERT_TRUE(nominal && recal);
+    ASSERT_EQ(recal->fit.x.size(), 1u);
+    EXPECT_TRUE(recal->fit.best.ok);
+    // The fit cannot be worse than where it started (the nominal value is inside the grid's reach).
+    EXPECT_LE(recal->fit.best.objective, nominal->fit.best.objective * (1 + 1e-9));
+}
+
 }  // namespace
 }  // namespace neckval
