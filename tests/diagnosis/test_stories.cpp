@@ -30,6 +30,13 @@ namespace {
 
 const std::string kSrc = NECKVAL_SOURCE_DIR;
 
+// The reference's columns as the diagnosis takes them.
+std::vector<std::pair<std::string, std::vector<double>>> channelsOf(const CsvTable& ref) {
+    std::vector<std::pair<std::string, std::vector<double>>> chans;
+    for (const auto& col : ref.columns) chans.push_back({col.name, col.values});
+    return chans;
+}
+
 TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     CaseSpec cs = loadCase(kSrc + "/cases/vdt-10gz-l7");
     for (auto& c : cs.channels) c.compare = c.name == "head_accel_z";
@@ -40,8 +47,7 @@ TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     synthesizeCase(cs, rq, dir.string());
     const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
     fs::remove_all(dir);
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
+    const auto chans = channelsOf(ref);
     DiagnoseOptions o;
     o.jobs = 2;
     o.windows = 0;
@@ -76,8 +82,7 @@ TEST(Stories, VdtB9NeedsTimeVaryingNeckParameters) {
     synthesizeCase(cs, rq, dir.string());
     const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
     fs::remove_all(dir);
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
+    const auto chans = channelsOf(ref);
     DiagnoseOptions o;
     o.jobs = 2;
     o.windows = 0;
@@ -103,8 +108,7 @@ TEST(Stories, BiosidSim1AgainstSim2NeedsDissipationAndStiffening) {
     FreeParamSpec c{"damping", "value", "N m s/rad", "N m s/rad", {"HN.c", "NP.c"}, 0.0, 0.2 * 180 / M_PI};
     cs.diagnosis.free = {k, c};
     const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& col : ref.columns) chans.push_back({col.name, col.values});
+    const auto chans = channelsOf(ref);
     DiagnoseOptions o;
     o.jobs = 2;
     o.windows = 0;
@@ -129,8 +133,7 @@ TEST(Stories, OneFreeParameterIsCalibratedToo) {
     // stopped with a CMA-ES range error).
     const CaseSpec cs = loadCase(kSrc + "/cases/biosid-lateral-hnp");
     const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& col : ref.columns) chans.push_back({col.name, col.values});
+    const auto chans = channelsOf(ref);
     DiagnoseOptions o;
     o.jobs = 2;
     o.windows = 0;
