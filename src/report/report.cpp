@@ -95,6 +95,19 @@ void submitPlot(PendingPlot p) {
     else runGnuplot({p});
 }
 
+// Writes dir/base.gp: `body` (settings and one plot command) drawn to
+// base.png, then replotted to base.svg (both via .tmp, renamed when drawn).
+void submitPlotScript(const std::string& dir, const std::string& base, const std::string& body) {
+    const fs::path d(dir);
+    const std::string script = (d / (base + ".gp")).string();
+    writeFileAtomic(script, "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '" +
+                                (d / (base + ".png.tmp")).string() + "'\n" + body + "\n" +
+                                "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '" +
+                                (d / (base + ".svg.tmp")).string() + "'\nreplot\nunset output\n");
+    submitPlot({script,
+                {{d / (base + ".png.tmp"), d / (base + ".png")}, {d / (base + ".svg.tmp"), d / (base + ".svg")}}});
+}
+
 }  // namespace
 
 PlotBatch::PlotBatch() : previous_(tlsBatch) { tlsBatch = &plots_; }
@@ -197,17 +210,7 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
         plot << ", '" << dat << "' index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title \""
              << gnuplotEscape(ref_label) << "\" noenhanced";
     // Make sure the overlays are inside the view.
-    const std::string script = (fs::path(dir) / (base + ".gp")).string();
-    std::ostringstream full;
-    full << "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
-         << (fs::path(dir) / (base + ".png.tmp")).string() << "'\n"
-         << gp.str() << plot.str() << "\n"
-         << "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '"
-         << (fs::path(dir) / (base + ".svg.tmp")).string() << "'\nreplot\nunset output\n";
-    writeFileAtomic(script, full.str());
-    submitPlot({script,
-                {{fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png")},
-                 {fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg")}}});
+    submitPlotScript(dir, base, gp.str() + plot.str());
 }
 
 void plotXY(const std::string& dir, const std::string& base, const std::string& title, const std::string& xlabel,
@@ -231,19 +234,10 @@ void plotXY(const std::string& dir, const std::string& base, const std::string& 
     for (size_t k = 0; k < curves.size(); ++k, ++idx)
         plot << (idx ? ", " : "") << "'" << dat << "' index " << idx << " using 1:2 with lines lw 2 " << (k ? "dt 2 " : "")
              << "lc rgb '" << colours[k % 3] << "' title \"" << gnuplotEscape(curves[k].label) << "\" noenhanced";
-    const std::string script = (fs::path(dir) / (base + ".gp")).string();
-    std::ostringstream full;
     const std::string head = "set grid lc rgb '#dddddd'\nset key outside below\nset xlabel \"" + gnuplotEscape(xlabel) +
                              "\" noenhanced\nset ylabel \"" + gnuplotEscape(ylabel) + "\" noenhanced\nset title \"" +
                              gnuplotEscape(title) + "\" noenhanced\n";
-    full << "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '"
-         << (fs::path(dir) / (base + ".png.tmp")).string() << "'\n" << head << plot.str() << "\n"
-         << "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '"
-         << (fs::path(dir) / (base + ".svg.tmp")).string() << "'\nreplot\nunset output\n";
-    writeFileAtomic(script, full.str());
-    submitPlot({script,
-                {{fs::path(dir) / (base + ".png.tmp"), fs::path(dir) / (base + ".png")},
-                 {fs::path(dir) / (base + ".svg.tmp"), fs::path(dir) / (base + ".svg")}}});
+    submitPlotScript(dir, base, head + plot.str());
 }
 
 namespace {
