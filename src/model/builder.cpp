@@ -44,14 +44,35 @@ struct Coordinate {
     int index = 0;
 };
 
+enum class LawKind { Atb, Nine, SpringDamper, Voigt };
+
+LawKind lawKind(const std::string& type) {
+    if (type == "atb_flexure") return LawKind::Atb;
+    if (type == "nine_parameter") return LawKind::Nine;
+    if (type == "spring_damper") return LawKind::SpringDamper;
+    if (type == "voigt_slip") return LawKind::Voigt;
+    lawParamInfo(type);  // throws: unknown type
+    return LawKind::Atb;
+}
+
 // One joint law acting on one coordinate.
 struct LawEntry {
     MobilizedBodyIndex mbx;
     int qi = 0;                 // coordinate index within mbx
     std::string joint, type;
+    LawKind kind = LawKind::Atb;
+    bool rotational = true;     // acts on a rotation (else a translation)
     std::vector<Param> params;  // in lawParamInfo(type) order; missing = 0
     bool time_varying = false;
     DiscreteVariableIndex anchorIx;  // nine_parameter only
+    // The coordinate's slots in the state's q and u (fixed from Model
+    // stage on: pins and sliders have no quaternions).
+    int qx = -1, ux = -1;
+    // The parameters of a law that does not vary in time, evaluated once.
+    AtbFlexureParams atb;
+    NineParams nine;
+    SpringDamperParams sd;
+    VoigtParams voigt;
 };
 
 AtbFlexureParams atbAt(const LawEntry& e, double t) {
@@ -89,51 +110,64 @@ VoigtParams voigtAt(const LawEntry& e, double t) {
     return p;
 }
 
+// A law's parameters at t (once evaluated if constant in time).
+AtbFlexureParams atbOf(const LawEntry& e, double t) { return e.time_varying ? atbAt(e, t) : e.atb; }
+NineParams nineOf(const LawEntry& e, double t) { return e.time_varying ? nineAt(e, t) : e.nine; }
+SpringDamperParams sdOf(const LawEntry& e, double t) { return e.time_varying ? sdAt(e, t) : e.sd; }
+VoigtParams voigtOf(const LawEntry& e, double t) { return e.time_varying ? voigtAt(e, t) : e.voigt; }
+
 class JointLawForce : public Force::Custom::Implementation {
 public:
-    JointLawForce(const SimbodyMatterSubsystem& matter, const GeneralForceSubsystem& forces,
-                  std::vector<LawEntry>* entries)
-        : matter_(matter), forces_(forces), entries_(entries) {}
+    JointLawForce(const GeneralForceSubsystem& forces, std::vector<LawEntry>* entries)
+        : forces_(forces), entries_(entries) {}
 
     void realizeTopology(State& s) const override {
+        sx_ = forces_.getMySubsystemIndex();
         for (auto& e : *entries_)
-            if (e.type == "nine_parameter")
-                e.anchorIx = s.allocateAutoUpdateDiscreteVariable(
-                    forces_.getMySubsystemIndex(), Stage::Dynamics, new Value<Vec2>(Vec2(0)),
-                    Stage::Velocity);
+            if (e.kind == LawKind::Nine)
+                e.anchorIx = s.allocateAutoUpdateDiscreteVariable(sx_, Stage::Dynamics, new Value<Vec2>(Vec2(0)),
+                                                                  Stage::Velocity);
     }
 
     // Resistive torque tau of entry e (positive opposes positive q).
     // (Force along the slide for a translational law.)
     double calcTau(const State& s, const LawEntry& e, HysteresisAnchor* next) const {
-        const auto& mob = matter_.getMobilizedBody(e.mbx);
-        const double th = mob.getOneQ(s, e.qi), om = mob.getOneU(s, e.qi), t = s.getTime();
-        if (e.type == "atb_flexure") return calcAtbFlexureTorque(atbAt(e, t), th, om);
-        if (e.type == "spring_damper") return calcSpringDamperTorque(sdAt(e, t), th, om);
-        if (e.type == "voigt_slip") return calcVoigtForce(voigtAt(e, t), th, om);
-        const NineParams p = nineAt(e, t);
-        const Vec2& a = Value<Vec2>::downcast(
-            s.getDiscreteVariable(forces_.getMySubsystemIndex(), e.anchorIx));
+        const double th = s.getQ()[e.qx], om = s.getU()[e.ux], t = s.getTime();
+        switch (e.kind) {
+        case LawKind::Atb: return calcAtbFlexureTorque(atbOf(e, t), th, om);
+        case LawKind::SpringDamper: return calcSpringDamperTorque(sdOf(e, t), th, om);
+        case LawKind::Voigt: return calcVoigtForce(voigtOf(e, t), th, om);
+        case LawKind::Nine: break;
+        }
+        const NineParams p = nineOf(e, t);
+        // (The variable is a Value<Vec2>: allocated so in realizeTopology.)
+        const Vec2& a = static_cast<const Value<Vec2>&>(s.getDiscreteVariable(sx_, e.anchorIx)).get();
         const HysteresisAnchor an{a[0], a[1]};
         if (next) *next = updateNineAnchor(p, th, om, an);
         return calcNineTorque(p, th, om, an);
     }
 
     double calcElastic(const State& s, const LawEntry& e) const {
-        const double th = matter_.getMobilizedBody(e.mbx).getOneQ(s, e.qi), t = s.getTime();
-        if (e.type == "atb_flexure") return calcAtbFlexureElasticEnergy(atbAt(e, t), th);
-        if (e.type == "spring_damper") return calcSpringDamperElasticEnergy(sdAt(e, t), th);
-        if (e.type == "voigt_slip") return calcVoigtElasticEnergy(voigtAt(e, t), th);
-        return calcNineElasticEnergy(nineAt(e, t), th);
+        const double th = s.getQ()[e.qx], t = s.getTime();
+        switch (e.kind) {
+        case LawKind::Atb: return calcAtbFlexureElasticEnergy(atbOf(e, t), th);
+        case LawKind::SpringDamper: return calcSpringDamperElasticEnergy(sdOf(e, t), th);
+        case LawKind::Voigt: return calcVoigtElasticEnergy(voigtOf(e, t), th);
+        case LawKind::Nine: break;
+        }
+        return calcNineElasticEnergy(nineOf(e, t), th);
     }
 
     // The elastic (loading-curve) part of calcTau.
     double calcElasticTau(const State& s, const LawEntry& e) const {
-        const double th = matter_.getMobilizedBody(e.mbx).getOneQ(s, e.qi), t = s.getTime();
-        if (e.type == "atb_flexure") return calcAtbFlexureElasticTorque(atbAt(e, t), th);
-        if (e.type == "spring_damper") return calcSpringDamperElasticTorque(sdAt(e, t), th);
-        if (e.type == "voigt_slip") return calcVoigtElasticForce(voigtAt(e, t), th);
-        return calcNineLoading(nineAt(e, t), th);
+        const double th = s.getQ()[e.qx], t = s.getTime();
+        switch (e.kind) {
+        case LawKind::Atb: return calcAtbFlexureElasticTorque(atbOf(e, t), th);
+        case LawKind::SpringDamper: return calcSpringDamperElasticTorque(sdOf(e, t), th);
+        case LawKind::Voigt: return calcVoigtElasticForce(voigtOf(e, t), th);
+        case LawKind::Nine: break;
+        }
+        return calcNineLoading(nineOf(e, t), th);
     }
 
     void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
@@ -141,12 +175,10 @@ public:
         for (const auto& e : *entries_) {
             HysteresisAnchor next;
             const double tau = calcTau(s, e, &next);
-            matter_.getMobilizedBody(e.mbx).applyOneMobilityForce(s, e.qi, -tau, mobilityForces);
-            if (e.type == "nine_parameter") {
-                const SubsystemIndex sx = forces_.getMySubsystemIndex();
-                Value<Vec2>::updDowncast(s.updDiscreteVarUpdateValue(sx, e.anchorIx)) =
-                    Vec2(next.th, next.tau);
-                s.markDiscreteVarUpdateValueRealized(sx, e.anchorIx);
+            mobilityForces[e.ux] -= tau;
+            if (e.kind == LawKind::Nine) {
+                static_cast<Value<Vec2>&>(s.updDiscreteVarUpdateValue(sx_, e.anchorIx)).upd() = Vec2(next.th, next.tau);
+                s.markDiscreteVarUpdateValueRealized(sx_, e.anchorIx);
             }
         }
     }
@@ -155,11 +187,29 @@ public:
     // with time-varying stiffness it is not a potential of the system.
     Real calcPotentialEnergy(const State&) const override { return 0; }
     bool dependsOnlyOnPositions() const override { return false; }
+    SubsystemIndex subsystem() const { return sx_; }
 
 private:
-    const SimbodyMatterSubsystem& matter_;
     const GeneralForceSubsystem& forces_;
     std::vector<LawEntry>* entries_;
+    mutable SubsystemIndex sx_;  // the force subsystem's, set in realizeTopology
+};
+
+// A channel with its names looked up: what to read, from which bodies,
+// stations, state slots and laws.
+struct PreparedChannel {
+    enum Kind {
+        Spatial, RelativeAngle, BodyAngle, JointCoordinate, LockedCoordinate, JointLaw, AngularVelocity,
+        AngularAcceleration, PointAcceleration, Chordal, InputAcceleration, InputVelocity
+    } kind = Spatial;
+    MobilizedBodyIndex body, ref;  // ref: relative_to (invalid: none)
+    Vec3 station{0};
+    int qx = -1;                   // JointCoordinate: the q slot
+    double value = 0;              // LockedCoordinate: the held value
+    std::vector<const LawEntry*> laws;  // JointLaw: the laws on the coordinate
+    int component = 0;             // PointAcceleration: 0..2 x, y, z; 3 resultant
+    bool accelerometer = false;
+    std::string key;               // Chordal: the initial position's key
 };
 
 }  // namespace
@@ -178,6 +228,11 @@ struct SimbodyModel::Impl {
     Vec3 gravity;
     std::map<std::string, Vec3> initialInRef;  // "<body>.<point>|<ref>" -> p at t=0
     std::unique_ptr<spatial::SpatialParts> spatial;  // seed 002's 3-D parts and quantities
+    using Prepared = PreparedChannel;
+    std::vector<Prepared> prepared;  // prepareChannels
+    std::vector<ChannelSpec> preparedSpecs;
+    Prepared prepare(const ChannelSpec& ch) const;
+    double calc(const State& s, const Prepared& p, const ChannelSpec& ch) const;
 
     const MobilizedBody& mob(const std::string& body) const {
         if (body == "ground") return matter.getGround();
@@ -318,7 +373,9 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         LawEntry e;
         e.joint = l.joint;
         e.type = l.type;
+        e.kind = lawKind(l.type);
         const std::string coord = lawCoordinate(l.type);
+        e.rotational = coord == "rotation";
         const BodySpec* b = spec.bodyByJoint(l.joint);
         const bool kinds = b && (coord == "rotation" ? (b->joint == "pin" || b->joint == "pin_slider")
                                                      : (b->joint == "slider" || b->joint == "pin_slider"));
@@ -334,14 +391,29 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
             e.params.push_back(pit == spec.params.end() ? Param{} : pit->second);
             if (pit != spec.params.end() && pit->second.of_time) e.time_varying = true;
         }
+        if (!e.time_varying) switch (e.kind) {  // constant: evaluated once
+            case LawKind::Atb: e.atb = atbAt(e, 0); break;
+            case LawKind::Nine: e.nine = nineAt(e, 0); break;
+            case LawKind::SpringDamper: e.sd = sdAt(e, 0); break;
+            case LawKind::Voigt: e.voigt = voigtAt(e, 0); break;
+            }
         m.laws.push_back(std::move(e));
     }
-    auto* force = new JointLawForce(m.matter, m.forces, &m.laws);
-    m.lawForce = force;
-    Force::Custom(m.forces, force);
+    if (!m.laws.empty()) {
+        auto* force = new JointLawForce(m.forces, &m.laws);
+        m.lawForce = force;
+        Force::Custom(m.forces, force);
+    }
     m.spatial = std::make_unique<spatial::SpatialParts>(m.matter, m.forces, spec, m.bodyIx);
     m.system.realizeTopology();
     m.spatial->initialize(m.system);
+    // The laws' q and u slots: assigned at Model stage (the default state's).
+    const State& ds = m.system.getDefaultState();
+    for (auto& e : m.laws) {
+        const MobilizedBody& mb = m.matter.getMobilizedBody(e.mbx);
+        e.qx = mb.getFirstQIndex(ds) + e.qi;
+        e.ux = mb.getFirstUIndex(ds) + e.qi;
+    }
 }
 
 SimbodyModel::~SimbodyModel() = default;
@@ -362,8 +434,8 @@ std::vector<double> SimbodyModel::getHistory(const State& s) const {
     std::vector<double> h;
     const SubsystemIndex sx = impl_->forces.getMySubsystemIndex();
     for (const auto& e : impl_->laws)
-        if (e.type == "nine_parameter") {
-            const Vec2& a = Value<Vec2>::downcast(s.getDiscreteVariable(sx, e.anchorIx));
+        if (e.kind == LawKind::Nine) {
+            const Vec2& a = static_cast<const Value<Vec2>&>(s.getDiscreteVariable(sx, e.anchorIx)).get();
             h.push_back(a[0]);
             h.push_back(a[1]);
         }
@@ -374,8 +446,8 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
     const SubsystemIndex sx = impl_->forces.getMySubsystemIndex();
     size_t k = 0;
     for (const auto& e : impl_->laws)
-        if (e.type == "nine_parameter") {
-            Value<Vec2>::updDowncast(s.updDiscreteVariable(sx, e.anchorIx)) = Vec2(h.at(k), h.at(k + 1));
+        if (e.kind == LawKind::Nine) {
+            static_cast<Value<Vec2>&>(s.updDiscreteVariable(sx, e.anchorIx)).upd() = Vec2(h.at(k), h.at(k + 1));
             k += 2;
         }
 }
@@ -407,64 +479,121 @@ void SimbodyModel::recordInitialPositions(const State& s) {
     }
 }
 
-double SimbodyModel::calcChannel(const State& s, const ChannelSpec& ch) const {
-    const Impl& m = *impl_;
+PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
+    Prepared p;
     const std::string& q = ch.quantity;
-    if (spatial::SpatialParts::handles(q)) return ch.sign * m.spatial->calcChannel(s, ch);
-    auto angleZ = [](const Rotation& R) { return std::atan2(R[1][0], R[0][0]); };
-    double v = 0;
+    if (spatial::SpatialParts::handles(q)) return p;
+    auto ix = [&](const std::string& body) { return mob(body).getMobilizedBodyIndex(); };
     if (q == "relative_angle" || q == "body_angle") {
-        const Rotation& R_GB = m.mob(ch.body).getBodyRotation(s);
-        const Rotation R_GR = q == "body_angle" ? Rotation() : m.mob(ch.relative_to).getBodyRotation(s);
-        v = angleZ(~R_GR * R_GB);
+        p.kind = q == "body_angle" ? Prepared::BodyAngle : Prepared::RelativeAngle;
+        p.body = ix(ch.body);
+        if (p.kind == Prepared::RelativeAngle) p.ref = ix(ch.relative_to);
     } else if (q == "joint_angle" || q == "joint_slide") {
         const bool rot = q == "joint_angle";
-        const auto it = m.coords.find(ch.joint + (rot ? ".rotation" : ".translation"));
-        const BodySpec* b = m.spec.bodyByJoint(ch.joint);
+        const auto it = coords.find(ch.joint + (rot ? ".rotation" : ".translation"));
+        const BodySpec* b = spec.bodyByJoint(ch.joint);
         if (!b) throw std::invalid_argument("channel '" + ch.name + "': no joint '" + ch.joint + "'");
-        if (it != m.coords.end()) v = m.matter.getMobilizedBody(it->second.mbx).getOneQ(s, it->second.index);
-        else v = m.param(b->name + (rot ? ".q0" : ".x0"), 0);  // locked: held at its initial value
+        if (it != coords.end()) {
+            p.kind = Prepared::JointCoordinate;
+            p.qx = matter.getMobilizedBody(it->second.mbx).getFirstQIndex(system.getDefaultState()) + it->second.index;
+        } else {
+            p.kind = Prepared::LockedCoordinate;  // held at its initial value
+            p.value = param(b->name + (rot ? ".q0" : ".x0"), 0);
+        }
     } else if (q == "joint_moment" || q == "joint_force") {
         // The laws' resistive moment (force) on the free coordinate; 0 when
         // the coordinate is locked (a constraint, not a law, holds it).
-        const std::string coord = q == "joint_moment" ? "rotation" : "translation";
-        v = 0;
-        for (const auto& e : m.laws)
-            if (e.joint == ch.joint && lawCoordinate(e.type) == coord) v += m.lawForce->calcTau(s, e, nullptr);
-    } else if (q == "angular_velocity") {
-        v = m.mob(ch.body).getBodyAngularVelocity(s)[2];
-        if (!ch.relative_to.empty()) v -= m.mob(ch.relative_to).getBodyAngularVelocity(s)[2];
-    } else if (q == "angular_acceleration") {
-        v = m.mob(ch.body).getBodyAngularAcceleration(s)[2];
-        if (!ch.relative_to.empty()) v -= m.mob(ch.relative_to).getBodyAngularAcceleration(s)[2];
+        p.kind = Prepared::JointLaw;
+        const bool rot = q == "joint_moment";
+        for (const auto& e : laws)
+            if (e.joint == ch.joint && e.rotational == rot) p.laws.push_back(&e);
+    } else if (q == "angular_velocity" || q == "angular_acceleration") {
+        p.kind = q == "angular_velocity" ? Prepared::AngularVelocity : Prepared::AngularAcceleration;
+        p.body = ix(ch.body);
+        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
     } else if (q == "point_acceleration") {
+        p.kind = Prepared::PointAcceleration;
         const auto bar = ch.component.find('|');
         const std::string comp = ch.component.substr(0, bar);
-        const bool accelerometer = ch.component.substr(bar + 1) == "accelerometer";
-        Vec3 a_G = m.mob(ch.body).findStationAccelerationInGround(s, m.station(ch.body, ch.point));
-        if (accelerometer) a_G -= m.gravity;  // a sensor reads a - g
-        const Vec3 a = ch.relative_to.empty() ? a_G : ~m.mob(ch.relative_to).getBodyRotation(s) * a_G;
-        if (comp == "x") v = a[0];
-        else if (comp == "y") v = a[1];
-        else if (comp == "z") v = a[2];
-        else if (comp == "resultant") v = a.norm();
+        p.accelerometer = ch.component.substr(bar + 1) == "accelerometer";
+        p.body = ix(ch.body);
+        p.station = station(ch.body, ch.point);
+        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
+        if (comp == "x") p.component = 0;
+        else if (comp == "y") p.component = 1;
+        else if (comp == "z") p.component = 2;
+        else if (comp == "resultant") p.component = 3;
         else throw std::invalid_argument("channel '" + ch.name + "': component '" + comp + "'; expected x, y, z or resultant");
     } else if (q == "chordal_displacement") {
-        const Vec3 p_G = m.mob(ch.body).findStationLocationInGround(s, m.station(ch.body, ch.point));
-        const Vec3 p_R = m.mob(ch.relative_to).findStationAtGroundPoint(s, p_G);
-        const std::string key = ch.body + "." + (ch.point.empty() ? "com" : ch.point) + "|" + ch.relative_to;
-        const auto it = m.initialInRef.find(key);
-        if (it == m.initialInRef.end())
-            throw std::logic_error("chordal displacement: initial positions not recorded");
-        v = (p_R - it->second).norm();
+        p.kind = Prepared::Chordal;
+        p.body = ix(ch.body);
+        p.station = station(ch.body, ch.point);
+        p.ref = ix(ch.relative_to);
+        p.key = ch.body + "." + (ch.point.empty() ? "com" : ch.point) + "|" + ch.relative_to;
     } else if (q == "input_acceleration") {
-        v = m.drive.calcInput(s.getTime());
+        p.kind = Prepared::InputAcceleration;
     } else if (q == "input_velocity") {
-        v = m.drive.calcInputVelocity(s.getTime());
+        p.kind = Prepared::InputVelocity;
     } else {
         throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + q + "'");
     }
+    return p;
+}
+
+double SimbodyModel::Impl::calc(const State& s, const Prepared& p, const ChannelSpec& ch) const {
+    auto angleZ = [](const Rotation& R) { return std::atan2(R[1][0], R[0][0]); };
+    auto body = [&](MobilizedBodyIndex i) -> const MobilizedBody& { return matter.getMobilizedBody(i); };
+    double v = 0;
+    switch (p.kind) {
+    case Prepared::Spatial: return ch.sign * spatial->calcChannel(s, ch);
+    case Prepared::RelativeAngle: v = angleZ(~body(p.ref).getBodyRotation(s) * body(p.body).getBodyRotation(s)); break;
+    case Prepared::BodyAngle: v = angleZ(body(p.body).getBodyRotation(s)); break;
+    case Prepared::JointCoordinate: v = s.getQ()[p.qx]; break;
+    case Prepared::LockedCoordinate: v = p.value; break;
+    case Prepared::JointLaw:
+        for (const LawEntry* e : p.laws) v += lawForce->calcTau(s, *e, nullptr);
+        break;
+    case Prepared::AngularVelocity:
+        v = body(p.body).getBodyAngularVelocity(s)[2];
+        if (p.ref.isValid()) v -= body(p.ref).getBodyAngularVelocity(s)[2];
+        break;
+    case Prepared::AngularAcceleration:
+        v = body(p.body).getBodyAngularAcceleration(s)[2];
+        if (p.ref.isValid()) v -= body(p.ref).getBodyAngularAcceleration(s)[2];
+        break;
+    case Prepared::PointAcceleration: {
+        Vec3 a = body(p.body).findStationAccelerationInGround(s, p.station);
+        if (p.accelerometer) a -= gravity;  // a sensor reads a - g
+        if (p.ref.isValid()) a = ~body(p.ref).getBodyRotation(s) * a;
+        v = p.component == 3 ? a.norm() : a[p.component];
+        break;
+    }
+    case Prepared::Chordal: {
+        const Vec3 p_G = body(p.body).findStationLocationInGround(s, p.station);
+        const Vec3 p_R = body(p.ref).findStationAtGroundPoint(s, p_G);
+        const auto it = initialInRef.find(p.key);
+        if (it == initialInRef.end()) throw std::logic_error("chordal displacement: initial positions not recorded");
+        v = (p_R - it->second).norm();
+        break;
+    }
+    case Prepared::InputAcceleration: v = drive.calcInput(s.getTime()); break;
+    case Prepared::InputVelocity: v = drive.calcInputVelocity(s.getTime()); break;
+    }
     return ch.sign * v;
+}
+
+double SimbodyModel::calcChannel(const State& s, const ChannelSpec& ch) const {
+    return impl_->calc(s, impl_->prepare(ch), ch);
+}
+
+void SimbodyModel::prepareChannels(const std::vector<ChannelSpec>& chs) {
+    impl_->preparedSpecs = chs;
+    impl_->prepared.clear();
+    for (const auto& ch : chs) impl_->prepared.push_back(impl_->prepare(ch));
+}
+
+double SimbodyModel::calcPreparedChannel(const State& s, size_t i) const {
+    return impl_->calc(s, impl_->prepared[i], impl_->preparedSpecs[i]);
 }
 
 EnergyBreakdown SimbodyModel::calcEnergy(const State& s) const {

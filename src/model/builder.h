@@ -53,6 +53,11 @@ public:
     // Channel values of `ch` at `state` (realized through Acceleration when
     // the channel needs it). Angles are not unwrapped here.
     double calcChannel(const SimTK::State& state, const struct ChannelSpec& ch) const;
+    // The same for channels looked up once (bodies, joints, laws found by
+    // name) and then read many times: prepareChannels replaces the model's
+    // prepared list, calcPreparedChannel(s, i) reads its i-th channel.
+    void prepareChannels(const std::vector<ChannelSpec>& chs);
+    double calcPreparedChannel(const SimTK::State& state, std::size_t i) const;
     // Which stage a channel needs: -1 none (read from t, q, u and the
     // history variables alone), 0 position, 1 velocity, 2 acceleration.
     int findChannelLevel(const ChannelSpec& ch) const;

@@ -126,6 +126,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     // Acceleration anyway, and splined between them; those that read only t,
     // q, u and the history (level -1: joint laws, the input) are read at
     // each output time from the interpolated state.
+    model.prepareChannels(channels);
     std::vector<int> level(channels.size());
     std::vector<size_t> atSteps;
     for (size_t c = 0; c < channels.size(); ++c) {
@@ -134,7 +135,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     }
     const size_t nc = atSteps.size();
     auto record = [&](const State& s) {
-        for (size_t c : atSteps) steps.y.push_back(model.calcChannel(s, channels[c]));
+        for (size_t c : atSteps) steps.y.push_back(model.calcPreparedChannel(s, c));
         steps.t.push_back(s.getTime());
         const Vector &q = s.getQ(), &u = s.getU(), &qd = s.getQDot(), &ud = s.getUDot();
         for (int i = 0; i < nq; ++i) steps.q.push_back(q[i]), steps.qd.push_back(qd[i]);
@@ -281,7 +282,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
             realizeState(topLevel);
             ++outputRealizations;
             for (size_t i = 0; i < nc && !realizeStep[b]; ++i)
-                if (std::abs(model.calcChannel(sk, channels[atSteps[i]]) - splineAt(a, b, i, h / 2)) > tol[i])
+                if (std::abs(model.calcPreparedChannel(sk, atSteps[i]) - splineAt(a, b, i, h / 2)) > tol[i])
                     realizeStep[b] = 1;
         }
     }
@@ -300,9 +301,9 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
         if (realize) {
             realizeState(topLevel);
             ++outputRealizations;
-            for (size_t c : atSteps) out.channels[c].values[k] = model.calcChannel(sk, channels[c]);
+            for (size_t c : atSteps) out.channels[c].values[k] = model.calcPreparedChannel(sk, c);
         }
-        for (size_t c : atSamples) out.channels[c].values[k] = model.calcChannel(sk, channels[c]);
+        for (size_t c : atSamples) out.channels[c].values[k] = model.calcPreparedChannel(sk, c);
     }
     // Unwrap angles so a rotation through +/-180 deg stays continuous.
     for (size_t c = 0; c < channels.size(); ++c) {
