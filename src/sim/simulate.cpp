@@ -199,23 +199,24 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     for (size_t k = 0; k < n; ++k) out.t[k] = static_cast<double>(k) * settings.output_dt;
     for (const auto& ch : channels) out.channels.push_back({ch.name, ch.unit, ch.si_unit, std::vector<double>(n)});
 
-    // Spline slopes of the step-end channels, one spline per smooth stretch
-    // of the input (between its corners, where the steps end): across a
-    // corner a channel's slope may jump.
+    // The step-end channels are splined piecewise (not-a-knot): a spline
+    // ends at each of the input's corners (where the steps end; across one
+    // a channel's slope may jump) and on both sides of a step realized at
+    // its output times instead (below).
     const size_t ns = steps.size();
-    steps.ml.assign(ns * nc, 0.0);
-    steps.mr.assign(ns * nc, 0.0);
-    if (nc) {
-        std::vector<size_t> cuts{0};
-        size_t si = 0;
-        for (size_t k = 1; k + 1 < ns; ++k) {
-            while (si < stops.size() && stops[si] < steps.t[k] - 1e-12) ++si;
-            if (si < stops.size() && std::abs(stops[si] - steps.t[k]) <= 1e-12) cuts.push_back(k);
-        }
-        cuts.push_back(ns - 1);
-        std::vector<double> yc, mc;
-        for (size_t g = 0; g + 1 < cuts.size(); ++g) {
-            const size_t k0 = cuts[g], m = cuts[g + 1] - k0 + 1;
+    std::vector<char> cutAt(ns, 0);  // a spline ends at step end k and the next begins
+    cutAt[0] = cutAt[ns - 1] = 1;
+    for (size_t k = 1, si = 0; k + 1 < ns; ++k) {
+        while (si < stops.size() && stops[si] < steps.t[k] - 1e-12) ++si;
+        if (si < stops.size() && std::abs(stops[si] - steps.t[k]) <= 1e-12) cutAt[k] = 1;
+    }
+    std::vector<double> yc, mc;
+    auto fitSplines = [&] {
+        steps.ml.assign(ns * nc, 0.0);
+        steps.mr.assign(ns * nc, 0.0);
+        for (size_t k0 = 0, k1 = 1; k1 < ns; k0 = k1++) {
+            while (!cutAt[k1]) ++k1;
+            const size_t m = k1 - k0 + 1;
             yc.resize(m), mc.resize(m);
             for (size_t c = 0; c < nc; ++c) {
                 for (size_t i = 0; i < m; ++i) yc[i] = steps.y[(k0 + i) * nc + c];
@@ -226,7 +227,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
                 }
             }
         }
-    }
+    };
     std::vector<size_t> atSamples;
     for (size_t c = 0; c < channels.size(); ++c)
         if (level[c] < 0) atSamples.push_back(c);
@@ -261,14 +262,18 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     };
 
     // Each step's splines are checked at its midpoint against the channels
-    // of the realized interpolated state; a step where one misses by more
-    // than 0.01 % of that channel's largest magnitude (ten times inside the
-    // regression tolerance; a joint law's kink inside the step does that) is
-    // realized at every output time in it instead.
-    std::vector<char> realizeStep(ns, 0);
+    // of the realized interpolated state. Where one misses by more than
+    // 0.01 % of that channel's largest magnitude (ten times inside the
+    // regression tolerance; a joint law's kink inside the step does that),
+    // the step missing worst in its spline is realized at every output time
+    // in it instead and the spline cut on both its sides: a kink rings
+    // through the whole spline, so its neighbours miss too until it is cut
+    // out. Refitted and checked again (the midpoint values kept) until every
+    // step left to the splines passes.
+    std::vector<char> realizeStep(ns, 0), checked(ns, 0);
     int outputRealizations = 0;
     if (nc) {
-        std::vector<double> tol(nc, 0.0);
+        std::vector<double> tol(nc, 0.0), mid(ns * nc, 0.0);
         for (size_t k = 0; k < ns; ++k)
             for (size_t i = 0; i < nc; ++i) tol[i] = std::max(tol[i], std::abs(steps.y[k * nc + i]));
         for (double& v : tol) v = 1e-4 * v + 1e-300;
@@ -281,9 +286,28 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
             setState(a, b, steps.t[a] + h / 2, h / 2);
             realizeState(topLevel);
             ++outputRealizations;
-            for (size_t i = 0; i < nc && !realizeStep[b]; ++i)
-                if (std::abs(model.calcPreparedChannel(sk, atSteps[i]) - splineAt(a, b, i, h / 2)) > tol[i])
-                    realizeStep[b] = 1;
+            checked[b] = 1;
+            for (size_t i = 0; i < nc; ++i) mid[b * nc + i] = model.calcPreparedChannel(sk, atSteps[i]);
+        }
+        for (bool again = true; again;) {
+            fitSplines();
+            again = false;
+            size_t worst = 0;
+            double worstMiss = 1;  // in tolerances
+            for (size_t b = 1; b < ns; ++b) {
+                if (checked[b] && !realizeStep[b]) {
+                    const double h = steps.t[b] - steps.t[b - 1];
+                    for (size_t i = 0; i < nc; ++i) {
+                        const double miss = std::abs(mid[b * nc + i] - splineAt(b - 1, b, i, h / 2)) / tol[i];
+                        if (miss > worstMiss) worstMiss = miss, worst = b;
+                    }
+                }
+                if (cutAt[b] && worst) {  // the end of a spline
+                    realizeStep[worst] = cutAt[worst - 1] = cutAt[worst] = 1;
+                    again = true;
+                    worst = 0, worstMiss = 1;
+                }
+            }
         }
     }
 
