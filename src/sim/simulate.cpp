@@ -15,11 +15,13 @@ using namespace SimTK;
 namespace {
 
 // The integrator's step ends, flat: time, q, u, qdot, udot, the joint-law
-// history and the step-end channel values y of every step end; ml/mr: the
-// channels' spline slopes at each step end, left and right of it.
+// history and the step-end channel values y of every step end; kt/ky: the
+// output splines' knots (the step ends and points added inside steps) and
+// their channel values; ml/mr: the splines' slopes at each knot, left and
+// right of it.
 struct StepTable {
     int nq = 0, nu = 0, nh = 0;
-    std::vector<double> t, q, u, qd, ud, h, y, ml, mr;
+    std::vector<double> t, q, u, qd, ud, h, y, ml, mr, kt, ky;
     void clear(int nq_, int nu_, int nh_) {
         nq = nq_; nu = nu_; nh = nh_;
         t.clear(); q.clear(); u.clear(); qd.clear(); ud.clear(); h.clear(); y.clear();
@@ -199,35 +201,6 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     for (size_t k = 0; k < n; ++k) out.t[k] = static_cast<double>(k) * settings.output_dt;
     for (const auto& ch : channels) out.channels.push_back({ch.name, ch.unit, ch.si_unit, std::vector<double>(n)});
 
-    // The step-end channels are splined piecewise (not-a-knot): a spline
-    // ends at each of the input's corners (where the steps end; across one
-    // a channel's slope may jump) and on both sides of a step realized at
-    // its output times instead (below).
-    const size_t ns = steps.size();
-    std::vector<char> cutAt(ns, 0);  // a spline ends at step end k and the next begins
-    cutAt[0] = cutAt[ns - 1] = 1;
-    for (size_t k = 1, si = 0; k + 1 < ns; ++k) {
-        while (si < stops.size() && stops[si] < steps.t[k] - 1e-12) ++si;
-        if (si < stops.size() && std::abs(stops[si] - steps.t[k]) <= 1e-12) cutAt[k] = 1;
-    }
-    std::vector<double> yc, mc;
-    auto fitSplines = [&] {
-        steps.ml.assign(ns * nc, 0.0);
-        steps.mr.assign(ns * nc, 0.0);
-        for (size_t k0 = 0, k1 = 1; k1 < ns; k0 = k1++) {
-            while (!cutAt[k1]) ++k1;
-            const size_t m = k1 - k0 + 1;
-            yc.resize(m), mc.resize(m);
-            for (size_t c = 0; c < nc; ++c) {
-                for (size_t i = 0; i < m; ++i) yc[i] = steps.y[(k0 + i) * nc + c];
-                calcSplineSlopes(&steps.t[k0], yc.data(), static_cast<int>(m), mc.data());
-                for (size_t i = 0; i < m; ++i) {
-                    if (i + 1 < m) steps.mr[(k0 + i) * nc + c] = mc[i];
-                    if (i > 0) steps.ml[(k0 + i) * nc + c] = mc[i];
-                }
-            }
-        }
-    };
     std::vector<size_t> atSamples;
     for (size_t c = 0; c < channels.size(); ++c)
         if (level[c] < 0) atSamples.push_back(c);
@@ -235,9 +208,12 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     int topLevel = -1;
     for (size_t i = 0; i < nc; ++i) slot[atSteps[i]] = i, topLevel = std::max(topLevel, level[atSteps[i]]);
 
+    const size_t ns = steps.size();
     State sk = s0;
-    auto setState = [&](size_t a, size_t b, double t, double tau) {
-        const double h = steps.t[b] - steps.t[a];
+    // The interpolated state at t in step b (from step end b - 1 to b).
+    auto setState = [&](size_t b, double t) {
+        const size_t a = b - 1;
+        const double h = steps.t[b] - steps.t[a], tau = std::clamp(t - steps.t[a], 0.0, h);
         sk.setTime(t);
         Vector& q = sk.updQ();
         for (int i = 0; i < nq; ++i)
@@ -250,82 +226,146 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
             model.setHistory(sk, hist);
         }
     };
-    auto realizeState = [&](int lvl) {
+    int outputRealizations = 0;
+    auto realizeAt = [&](size_t b, double t, int lvl) {
+        setState(b, t);
         sys.realize(sk, Stage::Time);
         sys.prescribe(sk);
         const Stage stages[3] = {Stage::Position, Stage::Velocity, Stage::Acceleration};
         if (lvl >= 0) sys.realize(sk, stages[lvl]);
-    };
-    auto splineAt = [&](size_t a, size_t b, size_t i, double tau) {
-        return hermite(steps.y[a * nc + i], steps.y[b * nc + i], steps.mr[a * nc + i], steps.ml[b * nc + i],
-                       steps.t[b] - steps.t[a], tau);
+        ++outputRealizations;
     };
 
-    // Each step's splines are checked at its midpoint against the channels
-    // of the realized interpolated state. Where one misses by more than
-    // 0.01 % of that channel's largest magnitude (ten times inside the
-    // regression tolerance; a joint law's kink inside the step does that),
-    // the step missing worst in its spline is realized at every output time
-    // in it instead and the spline cut on both its sides: a kink rings
-    // through the whole spline, so its neighbours miss too until it is cut
-    // out. Refitted and checked again (the midpoint values kept) until every
-    // step left to the splines passes.
-    std::vector<char> realizeStep(ns, 0), checked(ns, 0);
-    int outputRealizations = 0;
-    if (nc) {
-        std::vector<double> tol(nc, 0.0), mid(ns * nc, 0.0);
-        for (size_t k = 0; k < ns; ++k)
-            for (size_t i = 0; i < nc; ++i) tol[i] = std::max(tol[i], std::abs(steps.y[k * nc + i]));
-        for (double& v : tol) v = 1e-4 * v + 1e-300;
-        size_t k = 0;
-        for (size_t b = 1; b < ns; ++b) {
-            const size_t a = b - 1;
-            while (k < n && out.t[k] <= steps.t[a]) ++k;
-            if (k >= n || out.t[k] >= steps.t[b]) continue;  // no output time strictly inside
-            const double h = steps.t[b] - steps.t[a];
-            setState(a, b, steps.t[a] + h / 2, h / 2);
-            realizeState(topLevel);
-            ++outputRealizations;
-            checked[b] = 1;
-            for (size_t i = 0; i < nc; ++i) mid[b * nc + i] = model.calcPreparedChannel(sk, atSteps[i]);
-        }
-        for (bool again = true; again;) {
-            fitSplines();
-            again = false;
-            size_t worst = 0;
-            double worstMiss = 1;  // in tolerances
-            for (size_t b = 1; b < ns; ++b) {
-                if (checked[b] && !realizeStep[b]) {
-                    const double h = steps.t[b] - steps.t[b - 1];
-                    for (size_t i = 0; i < nc; ++i) {
-                        const double miss = std::abs(mid[b * nc + i] - splineAt(b - 1, b, i, h / 2)) / tol[i];
-                        if (miss > worstMiss) worstMiss = miss, worst = b;
-                    }
-                }
-                if (cutAt[b] && worst) {  // the end of a spline
-                    realizeStep[worst] = cutAt[worst - 1] = cutAt[worst] = 1;
-                    again = true;
-                    worst = 0, worstMiss = 1;
+    // The realized channels are splined (not-a-knot) through knots: the
+    // step ends, plus points inside steps where a spline needed more
+    // (below). A spline ends at each of the input's corners (where the
+    // steps end; across one a channel's slope may jump) and on both sides
+    // of a segment realized at its output times instead. Segment i runs
+    // from knot i to i + 1 inside step kstep[i].
+    std::vector<double>& kt = steps.kt;
+    std::vector<double>& ky = steps.ky;
+    std::vector<size_t> kstep;
+    std::vector<char> cut, perSample, checked;
+    std::vector<double> mid;  // the realized channels at each segment's midpoint (checked)
+    kt.assign(steps.t.begin(), steps.t.end());
+    ky.assign(steps.y.begin(), steps.y.end());
+    kstep.resize(ns);
+    for (size_t k = 0; k < ns; ++k) kstep[k] = k + 1;
+    cut.assign(ns, 0);
+    cut[0] = cut[ns - 1] = 1;
+    for (size_t k = 1, si = 0; k + 1 < ns; ++k) {
+        while (si < stops.size() && stops[si] < steps.t[k] - 1e-12) ++si;
+        if (si < stops.size() && std::abs(stops[si] - steps.t[k]) <= 1e-12) cut[k] = 1;
+    }
+    perSample.assign(ns, 0);
+    checked.assign(ns, 0);
+    mid.assign(ns * nc, 0.0);
+    // Output times strictly inside segment i.
+    auto inside = [&](size_t i) {
+        return std::lower_bound(out.t.begin(), out.t.end(), kt[i + 1]) -
+               std::upper_bound(out.t.begin(), out.t.end(), kt[i]);
+    };
+    auto check = [&](size_t i) {
+        if (inside(i) <= 0) return;
+        realizeAt(kstep[i], 0.5 * (kt[i] + kt[i + 1]), topLevel);
+        checked[i] = 1;
+        for (size_t c = 0; c < nc; ++c) mid[i * nc + c] = model.calcPreparedChannel(sk, atSteps[c]);
+    };
+    std::vector<double> yc, mc;
+    auto fitSplines = [&] {
+        const size_t nk = kt.size();
+        steps.ml.assign(nk * nc, 0.0);
+        steps.mr.assign(nk * nc, 0.0);
+        for (size_t k0 = 0, k1 = 1; k1 < nk; k0 = k1++) {
+            while (!cut[k1]) ++k1;
+            const size_t m = k1 - k0 + 1;
+            yc.resize(m), mc.resize(m);
+            for (size_t c = 0; c < nc; ++c) {
+                for (size_t i = 0; i < m; ++i) yc[i] = ky[(k0 + i) * nc + c];
+                calcSplineSlopes(&kt[k0], yc.data(), static_cast<int>(m), mc.data());
+                for (size_t i = 0; i < m; ++i) {
+                    if (i + 1 < m) steps.mr[(k0 + i) * nc + c] = mc[i];
+                    if (i > 0) steps.ml[(k0 + i) * nc + c] = mc[i];
                 }
             }
         }
+    };
+    auto splineAt = [&](size_t i, size_t c, double t) {
+        return hermite(ky[i * nc + c], ky[(i + 1) * nc + c], steps.mr[i * nc + c], steps.ml[(i + 1) * nc + c],
+                       kt[i + 1] - kt[i], t - kt[i]);
+    };
+
+    // Each segment's splines are checked at its midpoint against the
+    // channels of the realized interpolated state. Where one misses by more
+    // than 0.01 % of that channel's largest magnitude (ten times inside the
+    // regression tolerance; a joint law's kink, or a stretch the knots are
+    // too far apart for), the segment missing worst in its spline is split:
+    // its midpoint becomes a knot and its halves are checked in turn; a
+    // segment with three output times or fewer inside is realized at them
+    // instead, and the spline cut on both its sides (so a kink inside it does
+    // not ring through the spline). Refitted and checked again (the midpoint
+    // values kept) until every segment left to the splines passes.
+    if (nc) {
+        std::vector<double> tol(nc, 0.0);
+        for (size_t k = 0; k < ns; ++k)
+            for (size_t c = 0; c < nc; ++c) tol[c] = std::max(tol[c], std::abs(steps.y[k * nc + c]));
+        for (double& v : tol) v = 1e-4 * v + 1e-300;
+        for (size_t i = 0; i + 1 < ns; ++i) check(i);
+        std::vector<size_t> worstOfSpline;
+        for (bool again = true; again;) {
+            fitSplines();
+            worstOfSpline.clear();
+            size_t worst = 0;
+            double worstMiss = 1;  // in tolerances
+            for (size_t i = 0; i + 1 < kt.size(); ++i) {
+                if (checked[i] && !perSample[i])
+                    for (size_t c = 0; c < nc; ++c) {
+                        const double miss = std::abs(mid[i * nc + c] - splineAt(i, c, 0.5 * (kt[i] + kt[i + 1]))) / tol[c];
+                        if (miss > worstMiss) worstMiss = miss, worst = i + 1;
+                    }
+                if (cut[i + 1] && worst) {  // the end of a spline
+                    worstOfSpline.push_back(worst - 1);
+                    worst = 0, worstMiss = 1;
+                }
+            }
+            again = !worstOfSpline.empty();
+            // From the back, so the segments ahead keep their indices.
+            for (auto it = worstOfSpline.rbegin(); it != worstOfSpline.rend(); ++it) {
+                const size_t i = *it;
+                if (inside(i) <= 3) {
+                    perSample[i] = cut[i] = cut[i + 1] = 1;
+                    continue;
+                }
+                const long at = static_cast<long>(i + 1);
+                kt.insert(kt.begin() + at, 0.5 * (kt[i] + kt[i + 1]));
+                ky.insert(ky.begin() + at * static_cast<long>(nc), mid.begin() + static_cast<long>(i * nc),
+                          mid.begin() + static_cast<long>((i + 1) * nc));
+                kstep.insert(kstep.begin() + at, kstep[i]);
+                cut.insert(cut.begin() + at, 0);
+                perSample.insert(perSample.begin() + at, 0);
+                checked.insert(checked.begin() + at, 0);
+                mid.insert(mid.begin() + at * static_cast<long>(nc), nc, 0.0);
+                checked[i] = 0;
+                check(i);
+                check(i + 1);
+            }
+        }
+    } else {
+        fitSplines();
     }
 
-    size_t j = 1;
-    for (size_t k = 0; k < n; ++k) {
+    for (size_t k = 0, i = 0; k < n; ++k) {
         const double t = out.t[k];
-        while (j < ns - 1 && steps.t[j] < t) ++j;
-        const size_t a = j - 1, b = j;
-        const double tau = std::clamp(t - steps.t[a], 0.0, steps.t[b] - steps.t[a]);
-        const bool realize = realizeStep[b] && tau > 0 && tau < steps.t[b] - steps.t[a];
+        while (i + 2 < kt.size() && kt[i + 1] < t) ++i;
+        const bool realize = perSample[i] && t > kt[i] && t < kt[i + 1];
         if (!realize)
-            for (size_t c : atSteps) out.channels[c].values[k] = splineAt(a, b, slot[c], tau);
+            for (size_t c : atSteps) out.channels[c].values[k] = splineAt(i, slot[c], std::clamp(t, kt[i], kt[i + 1]));
         if (atSamples.empty() && !realize) continue;
-        setState(a, b, t, tau);
         if (realize) {
-            realizeState(topLevel);
-            ++outputRealizations;
+            realizeAt(kstep[i], t, topLevel);
             for (size_t c : atSteps) out.channels[c].values[k] = model.calcPreparedChannel(sk, c);
+        } else {
+            setState(kstep[i], t);
         }
         for (size_t c : atSamples) out.channels[c].values[k] = model.calcPreparedChannel(sk, c);
     }

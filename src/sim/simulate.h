@@ -2,11 +2,14 @@
 //
 // Dense output: the integrator returns after every internal step; the
 // states at the step ends are kept (q, u, their derivatives, the hysteresis
-// anchors; flat per-thread buffers, reused by the next run), and each
-// output sample is a cubic Hermite interpolation of q and u between the
-// bracketing step ends, realized at the sample time only through the stage
-// its channels need (none for joint moments, angles and the input;
-// Acceleration only for acceleration channels). This avoids stepTo() at
+// anchors; flat per-thread buffers, reused by the next run). Channels read
+// from t, q, u and the history alone (joint moments and angles, the input)
+// are read at each output time from a cubic Hermite interpolation of q and
+// u between the bracketing step ends; channels needing a realized state
+// are read at the step ends and splined, each spline segment checked at
+// its midpoint against a realized interpolated state, split where it
+// misses, and realized at its output times where a short segment still
+// misses (a joint law's kink). This avoids stepTo() at
 // every output time (which copies the whole State and restarts the
 // step-size control). Steps end on the input pulse's corners
 // (BaseDrive::breakpoints), where the motion is not smooth: the error
