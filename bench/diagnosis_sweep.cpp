@@ -39,6 +39,7 @@
 #include "diagnose/diagnose.h"
 #include "diagnose/synthesize.h"
 #include "io/csv.h"
+#include "model/drive.h"
 #include "io/spec_io.h"
 
 namespace fs = std::filesystem;
@@ -74,14 +75,6 @@ Set drawGeneric(const std::vector<EffectParam>& ps, const std::function<double(d
         s.push_back({p.name, p.log_scale ? p.lo * std::pow(p.hi / p.lo, u) : p.lo + u * (p.hi - p.lo)});
     }
     return s;
-}
-
-// The size of an effect (asserted to 10 %) and its onset (to 5 ms); other
-// parameters (a decay's time constant, a mass's offset) shape it.
-bool isSize(const std::string& effect, const std::string& p) {
-    if (effect == "added_head_mass") return p == "mass";
-    if (effect == "stiffness_decay") return p == "ratio";
-    return p == "factor" || p == "ratio" || p == "dt" || p == "c2";
 }
 
 // Two-sided 95 % Clopper-Pearson upper bound of a rate, x of n.
@@ -147,6 +140,32 @@ int main(int argc, char** argv) {
         std::stringstream ss(effectList);
         for (std::string e; std::getline(ss, e, ',');) effects.push_back(e);
     }
+    // Effects a recalibration reproduces on the compared channels are not
+    // drawn: the diagnosis does not fit them (checkMimicry), and no data of
+    // this case could name them. The check's target grid and scales come
+    // from an effect-free synthetic copy.
+    {
+        const fs::path dir = fs::temp_directory_path() / ("neckval_sweep_" + std::to_string(::getpid()) + "_mimic");
+        fs::remove_all(dir);
+        synthesizeCase(cs, {"none", {}, cs.default_variant, 1, snr, compare}, dir.string());
+        const CaseSpec sc = loadCase(dir.string());
+        const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
+        std::vector<std::pair<std::string, std::vector<double>>> chans;
+        for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
+        const FitTarget T = makeFitTarget(sc, ref.time(), chans);
+        const ModelSpec m = sc.modelFor(sc.default_variant);
+        const BaseDrive drive = loadDrive(sc);
+        std::vector<std::string> kept;
+        for (const auto& e : effects) {
+            if (e == "none") { kept.push_back(e); continue; }
+            const MimicCheck mc = checkMimicry(sc, T, drive, m, e, findEffectParams(e, sc, m, nullptr));
+            std::printf("%-22s a recalibration leaves %6.2f %% of its change (%.1f %% of the reference RMS; %d simulations)%s\n",
+                        e.c_str(), 100 * mc.unexplained, 100 * mc.change, mc.evaluations, mc.mimicked ? ": not identifiable, not drawn" : "");
+            if (!mc.mimicked) kept.push_back(e);
+        }
+        effects = kept;
+        fs::remove_all(dir);
+    }
     std::printf("case %s, variant %s, compared:", caseId.c_str(), cs.default_variant.c_str());
     for (const auto& c : view.channels)
         if (c.compare) std::printf(" %s", c.name.c_str());
@@ -155,7 +174,7 @@ int main(int argc, char** argv) {
     std::printf("\n");
 
     std::map<std::string, std::map<std::string, int>> confusion;
-    struct Row { std::string truth, verdict; double rms; std::vector<double> sizeErr, onsetErr; double seconds; };
+    struct Row { std::string truth, verdict; double rms; std::vector<double> sizeErr, onsetErr; double seconds; std::vector<double> rawErr, sizeZ, onsetZ; };
     std::vector<Row> rows;
     for (int i = first; i < first + draws; ++i) {
         const std::string e = effects[static_cast<size_t>(i) % effects.size()];
@@ -194,7 +213,7 @@ int main(int argc, char** argv) {
         o.quick = quick;
         const DiagnosisResult r = diagnose(sc, sc.default_variant, ref.time(), chans, "synthetic", o);
         fs::remove_all(dir);
-        Row row{e, r.verdict, syn.rms_change, {}, {}, r.wall_seconds};
+        Row row{e, r.verdict, syn.rms_change, {}, {}, r.wall_seconds, {}, {}, {}};
         std::string fitted;
         for (const auto& c : r.candidates) {
             if (c.id != e) continue;
@@ -202,11 +221,18 @@ int main(int argc, char** argv) {
                 for (const auto& [n, v] : set) {
                     if (n != c.fit.names[k]) continue;
                     char buf[96];
-                    std::snprintf(buf, sizeof buf, " %s %.4g/%.4g", n.c_str(), c.fit.x[k], v);
+                    std::snprintf(buf, sizeof buf, " %s %.4g(se %.2g)/%.4g", n.c_str(), c.fit.x[k], c.fit.se[k], v);
                     fitted += buf;
                     if (r.verdict != e) continue;  // errors only of a right verdict
-                    if (n == "t0") row.onsetErr.push_back(std::abs(c.fit.x[k] - v));
-                    else if (isSize(e, n)) row.sizeErr.push_back(std::abs(c.fit.x[k] - v) / std::abs(v));
+                    // and, for each, where the truth lies in the fit's own standard errors
+                    const double z = c.fit.se[k] > 0 ? std::abs(c.fit.x[k] - v) / c.fit.se[k] : NAN;
+                    if (n == "t0") { row.onsetErr.push_back(std::abs(c.fit.x[k] - v)); row.onsetZ.push_back(z); }
+                    for (const auto& p : ps)
+                        if (p.name == n && !std::isnan(p.none)) {
+                            row.sizeErr.push_back(calcSizeError(p, c.fit.x[k], v));
+                            row.rawErr.push_back(std::abs(c.fit.x[k] - v) / std::abs(v));
+                            row.sizeZ.push_back(z);
+                        }
                 }
         }
         const std::string verdict = r.verdict == "recalibrate" || r.verdict == "unexplained" ? "none" : r.verdict;
@@ -243,23 +269,35 @@ int main(int argc, char** argv) {
         std::printf("  %4.0f-%-4.0f %%: %d of %d\n", bins[b] * 100, std::min(bins[b + 1], 9.99) * 100, hit, n);
     }
     int nNone = 0, fp = 0, nBig = 0, hitBig = 0;
-    std::vector<double> sizeErr, onsetErr, secs;
+    std::vector<double> sizeErr, onsetErr, secs, rawErr, sizeZ, onsetZ;
+    int sizeIn = 0, onsetIn = 0;
     for (const auto& r : rows) {
         secs.push_back(r.seconds);
         if (r.truth == "none") { ++nNone; fp += r.verdict != "none" && r.verdict != "recalibrate" && r.verdict != "unexplained"; }
         else if (r.rms >= 0.05) { ++nBig; hitBig += r.verdict == r.truth; }
+        for (double v : r.sizeErr) sizeIn += v <= 0.1;
+        for (double v : r.onsetErr) onsetIn += v <= 5;
         sizeErr.insert(sizeErr.end(), r.sizeErr.begin(), r.sizeErr.end());
         onsetErr.insert(onsetErr.end(), r.onsetErr.begin(), r.onsetErr.end());
+        rawErr.insert(rawErr.end(), r.rawErr.begin(), r.rawErr.end());
+        sizeZ.insert(sizeZ.end(), r.sizeZ.begin(), r.sizeZ.end());
+        onsetZ.insert(onsetZ.end(), r.onsetZ.begin(), r.onsetZ.end());
     }
+    auto within2 = [](const std::vector<double>& z) { int n = 0; for (double v : z) n += v <= 2; return n; };
     std::printf("top-1 right on effects changing the RMS by >= 5 %%: %d of %d\n", hitBig, nBig);
     std::printf("false positives (an effect named) on effect-free draws: %d of %d (95 %% Clopper-Pearson upper bound %.3f)\n", fp, nNone,
                 nNone ? clopperPearsonUpper(fp, nNone) : 1.0);
-    if (!sizeErr.empty())
-        std::printf("size-parameter relative error: median %.3f, worst %.3f (%zu values)\n", median(sizeErr),
-                    *std::max_element(sizeErr.begin(), sizeErr.end()), sizeErr.size());
+    if (!sizeErr.empty()) {
+        std::printf("effect-size error |fitted - hidden| / |hidden - none|: median %.3f, worst %.3f; %d of %zu within 10 %%; "
+                    "truth within 2 standard errors of the fit: %d of %zu\n", median(sizeErr),
+                    *std::max_element(sizeErr.begin(), sizeErr.end()), sizeIn, sizeErr.size(), within2(sizeZ), sizeZ.size());
+        std::printf("  (raw parameter relative error |fitted - hidden| / |hidden|: median %.3f, worst %.3f)\n", median(rawErr),
+                    *std::max_element(rawErr.begin(), rawErr.end()));
+    }
     if (!onsetErr.empty())
-        std::printf("onset error [ms]: median %.2f, worst %.2f (%zu values)\n", median(onsetErr),
-                    *std::max_element(onsetErr.begin(), onsetErr.end()), onsetErr.size());
+        std::printf("onset error [ms]: median %.2f, worst %.2f; %d of %zu within 5 ms; truth within 2 standard errors: %d of %zu\n",
+                    median(onsetErr), *std::max_element(onsetErr.begin(), onsetErr.end()), onsetIn, onsetErr.size(),
+                    within2(onsetZ), onsetZ.size());
     if (!secs.empty())
         std::printf("time per diagnosis [s] (--jobs %d): median %.1f, worst %.1f\n", jobs, median(secs),
                     *std::max_element(secs.begin(), secs.end()));

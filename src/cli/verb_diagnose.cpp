@@ -85,6 +85,17 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
         for (const auto& s : r.skipped) h << esc(s) << "; ";
         h << "</p>\n";
     }
+    if (!j["mimicked_by_recalibration"].empty()) {
+        h << "<p>Not fitted, because a recalibration reproduces them on the compared channels (the data cannot tell "
+             "them apart; at each effect's typical size, the part of its change no refit of the free parameters "
+             "absorbs): ";
+        for (const auto& m : j["mimicked_by_recalibration"]) {
+            std::snprintf(b, sizeof b, "%s (%.2g %% left); ", m["effect"].get<std::string>().c_str(),
+                          100 * (m["unexplained_fraction"].is_null() ? NAN : m["unexplained_fraction"].get<double>()));
+            h << b;
+        }
+        h << "</p>\n";
+    }
     h << "<h2>Where the simulation is wrong</h2><table><tr><th>channel</th><th>model</th><th>residual RMS per phase</th>"
          "<th>white (Ljung-Box Q &lt; crit)</th><th>max corr. with input</th></tr>";
     for (const auto& s : j["residuals"]) {
@@ -308,9 +319,14 @@ void addDiagnoseVerbs(CLI::App& app) {
         cmd->add_option("--noise-db", *snr, "signal-to-noise ratio in dB (0: no noise)");
         cmd->add_option("--variant", *variant, "variant (default: the case's default)");
         cmd->add_option("--out", *out, "output case folder")->required();
+        auto compare = std::make_shared<std::vector<std::string>>();
+        cmd->add_option("--compare", *compare,
+                        "also compare these channels in the copy (a case without a reference time series, e.g. VDT, "
+                        "compares none: head_accel_z for L7)")->delimiter(',');
         cmd->callback([=] {
             const CaseSpec cs = loadCase(*caseDir);
             SynthesizeRequest rq;
+            rq.compare = *compare;
             rq.effect = *effect;
             rq.variant = variant->empty() ? cs.default_variant : *variant;
             rq.seed = *seed;

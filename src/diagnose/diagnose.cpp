@@ -91,6 +91,54 @@ FitResult calibrate(const CaseSpec& cs, const FitTarget& target, const BaseDrive
     return fit(p, fo);
 }
 
+MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
+                        const std::string& id, const std::vector<EffectParam>& params) {
+    MimicCheck m;
+    m.id = id;
+    const auto freeParams = findFreeParams(cs, nominal);
+    if (freeParams.empty()) return m;  // nothing to recalibrate: nothing mimics
+    std::vector<double> xe;
+    for (const auto& e : params) {
+        double v = std::isnan(e.start) ? (e.log_scale ? std::sqrt(e.lo * e.hi) : 0.5 * (e.lo + e.hi)) : e.start;
+        if (v == 0 && e.lo < 0 && e.hi > 0) v = 0.25 * e.hi;  // a shift or offset starts at none: a quarter of its range
+        xe.push_back(v);
+    }
+    FitProblem pe(cs, target, drive, {id, {}, params, nominal});
+    const Evaluation ee = pe.evaluate(xe);
+    m.evaluations += pe.evaluations();
+    if (!ee.ok) return m;  // the effect does not integrate at its typical size: not a mimicry question
+    FitTarget te = target;  // the effect's response as the reference, same grid, scales and weights
+    te.ref = ee.sim;
+    FitProblem pr(cs, te, drive, {"", freeParams, {}, nominal});
+    std::vector<double> x0;
+    for (const auto& f : freeParams) x0.push_back(f.mode == "scale" ? 1.0 : nominal.params.at(f.params[0]).scalar());
+    const Evaluation e0 = pr.evaluate(x0);
+    m.change = std::sqrt(std::max(0.0, e0.objective));
+    if (!e0.ok || m.change == 0) {  // the effect leaves the compared channels as they are
+        m.unexplained = 0;
+        m.mimicked = true;
+        m.free_x = x0;
+        m.evaluations += pr.evaluations();
+        return m;
+    }
+    FitOptions fo;
+    fo.starts = {pr.toUnit(x0)};
+    fo.polish_evals = 2 * static_cast<int>(freeParams.size()) + 7;
+    FitResult r = fit(pr, fo);
+    if (std::sqrt(r.best.objective) / m.change < kMimicScreen) {
+        fo.starts = {pr.toUnit(r.x)};
+        fo.polish_evals = 40 + 20 * static_cast<int>(freeParams.size());
+        fo.initial_step = 0.02;
+        const FitResult r2 = fit(pr, fo);
+        if (r2.best.objective < r.best.objective) r = r2;
+    }
+    m.evaluations += pr.evaluations();
+    m.unexplained = std::sqrt(std::max(0.0, r.best.objective)) / m.change;
+    m.free_x = r.x;
+    m.mimicked = m.unexplained < kMimicThreshold;
+    return m;
+}
+
 DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const std::vector<double>& ref_t,
                          const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,
                          const std::string& reference_label, const DiagnoseOptions& o) {
@@ -140,6 +188,20 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         auto params = findEffectParams(id, cs, nominal, &why);
         if (!why.empty()) R.skipped.push_back(id + ": " + why);
         else todo.push_back({id, params});
+    }
+    // 3a. effects a recalibration reproduces on these channels are not fitted:
+    // the data cannot tell them apart (checkMimicry).
+    if (!freeParams.empty() && !todo.empty()) {
+        say("checking which of " + std::to_string(todo.size()) + " effects a recalibration can mimic");
+        std::vector<MimicCheck> checks(todo.size());
+        parallelFor(todo.size(), o.jobs, [&](size_t i) { checks[i] = checkMimicry(cs, T, drive, nominal, todo[i].first, todo[i].second); });
+        std::vector<std::pair<std::string, std::vector<EffectParam>>> kept;
+        for (size_t i = 0; i < todo.size(); ++i) {
+            R.evaluations += checks[i].evaluations;
+            if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
+            else kept.push_back(todo[i]);
+        }
+        todo = kept;
     }
     std::vector<ModelCandidate> eff(todo.size());
     std::mutex mu;
@@ -374,6 +436,11 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         R.best_id = "recalibrate";
         R.confidence = rec.weight;
         R.verdict_text = "recalibrate: the structure fits once the free parameters are refitted; no effect improves it by the threshold";
+        if (!R.mimicked.empty()) {
+            R.verdict_text += ". The compared channels cannot tell a recalibration from";
+            for (size_t i = 0; i < R.mimicked.size(); ++i) R.verdict_text += (i ? ", " : " ") + R.mimicked[i].id;
+            R.verdict_text += ": the refitted parameters may stand for it";
+        }
     } else {
         R.verdict = "none";
         R.best_id = "nominal";
@@ -609,6 +676,10 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     }
     j["ranked_models"] = cands;
     j["not_applicable"] = r.skipped;
+    j["mimicked_by_recalibration"] = nlohmann::json::array();
+    for (const auto& m : r.mimicked)
+        j["mimicked_by_recalibration"].push_back({{"effect", m.id}, {"unexplained_fraction", num(m.unexplained)},
+                                                  {"change_rms_relative", num(m.change)}, {"simulations", m.evaluations}});
     json res = json::array();
     for (const auto& s : r.residuals) {
         std::string unit = "SI";

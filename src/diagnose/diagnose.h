@@ -4,7 +4,9 @@
 // Procedure (one case variant against one reference):
 //  1. nominal: the model as given, scored;
 //  2. recalibrate: the case's free parameters fitted (CMA-ES + BOBYQA);
-//  3. each applicable effect of the catalog fitted jointly with the free
+//  3a. effects a recalibration reproduces on the compared channels set
+//     aside (checkMimicry: the data cannot tell them apart);
+//  3. each other applicable effect of the catalog fitted jointly with the free
 //     parameters (BOBYQA from several starts, seeded by step 2);
 //  4. models compared by AICc and BIC on the Gaussian profile likelihood,
 //     -2 log L = sum_c N_eff,c log(RSS_c / N_c), with the effective sample
@@ -73,11 +75,37 @@ struct ResidualStats {
     double max_xcorr_input = 0, xcorr_lag_ms = 0;
 };
 
+// Can a recalibration mimic the effect on this case's compared channels?
+// The effect's noise-free response at its typical size (each parameter's
+// start value; a shift or offset that starts at 0: a quarter of its upper
+// bound) is the target and the free parameters are fitted to it from
+// their nominal values; `unexplained` is the RMS of what remains over the
+// RMS of the effect's change, weighted as the fit objective. Near 0 the
+// data cannot tell the effect from a recalibration, whatever the noise:
+// VDT L7's head moves only along its 1-DOF slip joint, and there an added
+// head mass m is exactly a rescaling of the joint's stiffness and damping
+// by m0 / (m0 + m) on its acceleration. Such an effect is not fitted; the
+// diagnosis says which effects the recalibration stands for.
+// Cost: 2 + a quick polish (2n + 7 simulations, n free parameters); the
+// full polish (40 + 20 n more) only when that leaves less than
+// `kMimicScreen` unexplained.
+struct MimicCheck {
+    std::string id;
+    double unexplained = 1;     // RMS left / RMS of the effect's change
+    double change = 0;          // RMS of the effect's change / reference RMS (objective units, square root)
+    std::vector<double> free_x; // the recalibration that mimics it (free parameters' own units)
+    int evaluations = 0;        // simulations
+    bool mimicked = false;      // unexplained < kMimicThreshold
+};
+constexpr double kMimicScreen = 0.3;      // above this after the quick polish: distinct, stop
+constexpr double kMimicThreshold = 0.02;  // below this: indistinguishable (2 % of the effect's change)
+
 struct DiagnosisResult {
     std::string case_id, variant, reference_label;
     FitTarget target;
     std::vector<ModelCandidate> candidates;  // nominal, recalibrate, effects (fit order)
     std::vector<std::string> skipped;        // "effect: why not applicable"
+    std::vector<MimicCheck> mimicked;     // effects a recalibration reproduces here (not fitted)
     std::vector<double> n_eff;               // per channel
     double threshold = 10;
     std::string threshold_source;
@@ -98,6 +126,9 @@ struct DiagnosisResult {
     long integrator_evaluations = 0;   // derivative evaluations over them
     double simulated_seconds = 0;
 };
+
+MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
+                        const std::string& id, const std::vector<EffectParam>& params);
 
 // Step 2 alone: the case's free parameters fitted to the target (CMA-ES
 // from the nominal values, then BOBYQA).

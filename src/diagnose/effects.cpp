@@ -126,6 +126,11 @@ const std::vector<EffectInfo>& getEffectCatalog() {
     return c;
 }
 
+double calcSizeError(const EffectParam& p, double fitted, double hidden) {
+    if (std::isnan(p.none)) return NAN;
+    return std::abs(fitted - hidden) / std::abs(hidden - p.none);
+}
+
 const EffectInfo& findEffect(const std::string& id) {
     static std::map<std::string, EffectInfo> pairs;
     static std::mutex mu;
@@ -215,32 +220,32 @@ std::vector<EffectParam> findEffectParams(const std::string& id, const CaseSpec&
     if (id == "stiffness_decay") {
         if (targetsOf(cs, base, joints, true).empty()) why = "no joint law with a stiffness";
         p = {{"t0", "ms", "onset of the decay", ta + 0.05 * T, ta + 0.9 * T, false},
-             {"ratio", "1", "final / initial stiffness", 1e-3, 0.9, true, 0.5},
+             {"ratio", "1", "final / initial stiffness", 1e-3, 0.9, true, 0.5, 1.0},
              {"tau", "ms", "time constant of the decay", 1.0, 40.0, true, 10.0}};
     } else if (id == "damping_ramp") {
         bool positive = false;
         for (const auto& d : targetsOf(cs, base, joints, false)) positive |= value(base, d) > 0;
         if (!positive) why = "no joint law with non-zero damping to ramp";
-        p = {{"factor", "1", "final / initial damping", 1.1, 10.0, true, 2.0},
+        p = {{"factor", "1", "final / initial damping", 1.1, 10.0, true, 2.0, 1.0},
              {"t0", "ms", "end of the ramp", ta + 0.05 * T, ta + T, false}};
     } else if (id == "bilinear_stiffness") {
         if (!hasLaw("nine_parameter")) why = "no nine_parameter joint law";
-        p = {{"ratio", "1", "stiffness beyond the break / below it", 1.5, 20.0, true, 5.0},
+        p = {{"ratio", "1", "stiffness beyond the break / below it", 1.5, 20.0, true, 5.0, 1.0},
              {"break", "deg", "break angle", 5.0, 80.0, false, 40.0}};
     } else if (id == "hysteresis") {
         if (!hasLaw("nine_parameter")) why = "no nine_parameter joint law";
-        p = {{"ratio", "1", "unloading / loading stiffness", 0.2, 0.95, false, 0.7}};
+        p = {{"ratio", "1", "unloading / loading stiffness", 0.2, 0.95, false, 0.7, 1.0}};
     } else if (id == "quadratic_damping") {
         if (!hasLaw("voigt_slip")) why = "no voigt_slip law (c2 v|v| needs a slip joint)";
-        p = {{"c2", "N s^2/m^2", "quadratic viscous coefficient", 1.0, 1e4, true}};
+        p = {{"c2", "N s^2/m^2", "quadratic viscous coefficient", 1.0, 1e4, true, NAN, 0.0}};
     } else if (id == "added_head_mass") {
         bool found = false;
         for (const auto& b : base.bodies) found |= b.name == cs.diagnosis.head_body;
         if (!found) why = "no body named '" + cs.diagnosis.head_body + "'";
-        p = {{"mass", "kg", "added mass", 0.05, 2.0, true, 0.5},
+        p = {{"mass", "kg", "added mass", 0.05, 2.0, true, 0.5, 0.0},
              {"dx", "mm", "its offset from the head cg along the head's x axis", -50.0, 50.0, false, 0.0}};
     } else if (id == "time_offset") {
-        p = {{"dt", "ms", "reference time minus model time", -10.0, 10.0, false, 0.0}};
+        p = {{"dt", "ms", "reference time minus model time", -10.0, 10.0, false, 0.0, 0.0}};
     } else if (id == "gravity_offset") {
         if (!hasComparedAcceleration(cs)) why = "no compared point_acceleration channel";
     } else if (id == "axial_compliance") {
@@ -260,7 +265,7 @@ std::vector<EffectParam> findEffectParams(const std::string& id, const CaseSpec&
         if (j.empty() || paramsOf(base, {j}, true).empty()) why = "no upper (head) joint with a stiffness";
         for (const auto& b : base.bodies)  // a locked joint's law has no effect (VDT: HN locked)
             if (!j.empty() && b.joint_name == j && !b.locked.empty() && !b.hasRotation() && !b.hasTranslation()) why = "the upper joint " + j + " is locked";
-        p = {{"factor", "1", "upper joint stiffness / modelled", 0.05, 0.95, true, 0.5}};
+        p = {{"factor", "1", "upper joint stiffness / modelled", 0.05, 0.95, true, 0.5, 1.0}};
     } else if (id == "base_rotation") {
         // A switch: the measured rotation as it is, nothing fitted.
         if (cs.diagnosis.base_rotation_accel.empty()) why = "the case declares no [diagnosis] base_rotation";

@@ -20,7 +20,16 @@ struct EffectParam {
     double lo = 0, hi = 0;            // in `unit`
     bool log_scale = false;           // searched in log space
     double start = NAN;               // a typical value to start the search from (NaN: the middle)
+    double none = NAN;                // on the parameter that measures the effect's size: the value
+                                      // at which the effect vanishes (a ratio 1, a mass 0); else NaN
 };
+
+// The error of a fitted size parameter relative to the size of the hidden
+// effect, |fitted - hidden| / |hidden - none|: a stiffness that decays to
+// 0.8 % or to 1.5 % of itself has lost 99.2 % or 98.5 %, a 0.7 % error in
+// what the decay did, not the 88 % the raw ratios differ by. NaN for a
+// parameter that does not measure a size (an onset, a shape).
+double calcSizeError(const EffectParam& p, double fitted, double hidden);
 
 struct EffectInfo {
     std::string id, title;

@@ -26,6 +26,7 @@
 #include "diagnose/synthesize.h"
 #include "io/csv.h"
 #include "io/spec_io.h"
+#include "model/drive.h"
 
 namespace fs = std::filesystem;
 
@@ -62,13 +63,6 @@ Draw makeDraw(int i, int attempt) {
     else if (d.effect == "hysteresis")
         d.set = {{"ratio", uniform(g, 0.4, 0.7)}};
     return d;
-}
-
-// Size parameters asserted to 10 %, onsets to 5 ms.
-bool isSize(const std::string& effect, const std::string& p) {
-    if (effect == "added_head_mass") return p == "mass";
-    if (effect == "stiffness_decay") return p == "ratio";
-    return p == "factor" || p == "ratio" || p == "dt" || p == "c2";
 }
 
 // Synthesizes the draw (redrawn until it changes the response RMS by 5 %),
@@ -111,8 +105,12 @@ void checkDraw(const CaseSpec& cs, const std::vector<std::string>& compare, cons
         for (size_t k = 0; k < c.fit.names.size(); ++k)
             for (const auto& [n, v] : d.set) {
                 if (n != c.fit.names[k]) continue;
+                // The effect's size to 10 % of itself (calcSizeError), onsets to 5 ms.
+                const auto ps = findEffectParams(d.effect, sc, sc.modelFor(sc.default_variant), nullptr);
+                const auto p = std::find_if(ps.begin(), ps.end(), [&](const EffectParam& e) { return e.name == n; });
                 if (n == "t0") EXPECT_NEAR(c.fit.x[k], v, 5.0) << "onset [ms]";
-                else if (isSize(d.effect, n)) EXPECT_NEAR(c.fit.x[k], v, 0.1 * std::abs(v)) << n;
+                else if (p != ps.end() && !std::isnan(p->none))
+                    EXPECT_LE(calcSizeError(*p, c.fit.x[k], v), 0.1) << n << " fitted " << c.fit.x[k] << ", hidden " << v;
                 else std::printf("  %s: %s fitted %.4g, hidden %.4g (shape parameter, not asserted)\n", d.effect.c_str(),
                                  n.c_str(), c.fit.x[k], v);
             }
@@ -166,6 +164,58 @@ TEST_P(HiddenEffectVdt, DiagnosisNamesTheHiddenEffect) {
 }
 
 INSTANTIATE_TEST_SUITE_P(VdtDraws, HiddenEffectVdt, ::testing::Range(0, 4));
+
+// Identifiability: in VDT L7's viscoelastic run the head and neck move only
+// along the slip joint (rotations locked), M x'' + c x' + k1 x + k2 x^2 =
+// -M a(t), and the compared channel is the head's acceleration. An added
+// mass dm is then exactly the model with k1, k2 and c scaled by
+// M / (M + dm): no data of this case can name it, and checkMimicry must find
+// that rescaling. B9 compares rotation too, where the mass's inertia and
+// lever arm show: there it must stay distinguishable, as must L7's damping
+// ramp (a time-varying c no constant rescaling reproduces).
+TEST(Mimicry, AnAddedHeadMassOnL7sSlipJointIsARescaledStiffnessAndDamping) {
+    auto target = [](const CaseSpec& cs, const std::vector<std::string>& compare) {
+        const fs::path dir = fs::temp_directory_path() / ("neckval_mimic_" + cs.id + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        synthesizeCase(cs, {"none", {}, cs.default_variant, 1, 0, compare}, dir.string());  // no noise: grid and scales only
+        const CaseSpec sc = loadCase(dir.string());
+        const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
+        std::vector<std::pair<std::string, std::vector<double>>> chans;
+        for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
+        return std::make_pair(sc, makeFitTarget(sc, ref.time(), chans));  // the folder stays: its drive is read below
+    };
+    const auto [l7, tL7] = target(loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-l7"), {"head_accel_z"});
+    const ModelSpec m = l7.modelFor(l7.default_variant);
+    const BaseDrive drive = loadDrive(l7);
+    const auto ps = findEffectParams("added_head_mass", l7, m, nullptr);
+    ASSERT_EQ(ps.size(), 2u);
+    const MimicCheck mass = checkMimicry(l7, tL7, drive, m, "added_head_mass", ps);
+    // Exact in theory; what is left is the fit's convergence on a 1e-5 accurate simulation.
+    EXPECT_LT(mass.unexplained, 0.005) << "an added head mass must be a recalibration on L7's slip joint";
+    EXPECT_TRUE(mass.mimicked);
+    const double moving = m.params.at("neck.mass").scalar() + m.params.at("head.mass").scalar();  // kg, both ride the slip
+    const double expected = moving / (moving + ps[0].start);  // ps[0]: the mass, checked at its typical 0.5 kg
+    std::printf("L7 added_head_mass 0.5 kg: %.3g %% left after refitting; scales %.5f %.5f, closed form M/(M+dm) %.5f\n",
+                100 * mass.unexplained, mass.free_x.empty() ? NAN : mass.free_x[0], mass.free_x.size() < 2 ? NAN : mass.free_x[1],
+                expected);
+    ASSERT_EQ(mass.free_x.size(), 2u);  // stiffness_scale, damping_scale (L7 declares no free parameters: the defaults)
+    for (double x : mass.free_x)
+        EXPECT_NEAR(x, expected, 0.005 * expected) << "the mimicking scale is M / (M + dm) = " << expected;
+    const MimicCheck ramp = checkMimicry(l7, tL7, drive, m, "damping_ramp", findEffectParams("damping_ramp", l7, m, nullptr));
+    EXPECT_GT(ramp.unexplained, 0.1) << "a damping ramp is no constant rescaling";
+    EXPECT_FALSE(ramp.mimicked);
+
+    const auto [b9, tB9] = target(loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-b9"),
+                                  {"head_accel_z", "head_accel_x", "head_rotation"});
+    const ModelSpec mb = b9.modelFor(b9.default_variant);
+    const MimicCheck massB9 = checkMimicry(b9, tB9, loadDrive(b9), mb, "added_head_mass",
+                                           findEffectParams("added_head_mass", b9, mb, nullptr));
+    std::printf("L7 damping_ramp: %.3g %% left; B9 added_head_mass: %.3g %% left\n", 100 * ramp.unexplained, 100 * massB9.unexplained);
+    EXPECT_GT(massB9.unexplained, 0.1) << "B9's rotation channel sees the mass's inertia";
+    EXPECT_FALSE(massB9.mimicked);
+    fs::remove_all(l7.dir);
+    fs::remove_all(b9.dir);
+}
 
 }  // namespace
 }  // namespace neckval
