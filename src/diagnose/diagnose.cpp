@@ -198,7 +198,9 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         std::vector<std::pair<std::string, std::vector<EffectParam>>> kept;
         for (size_t i = 0; i < todo.size(); ++i) {
             R.evaluations += checks[i].evaluations;
-            if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
+            if (checks[i].mimicked && checks[i].change == 0)
+                R.skipped.push_back(todo[i].first + ": changes none of the compared channels at its typical size");
+            else if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
             else kept.push_back(todo[i]);
         }
         todo = kept;
