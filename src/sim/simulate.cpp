@@ -210,6 +210,7 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
 
     const size_t ns = steps.size();
     State sk = s0;
+    size_t histOf = 0;  // the step whose history sk holds (0: none yet)
     // The interpolated state at t in step b (from step end b - 1 to b).
     auto setState = [&](size_t b, double t) {
         const size_t a = b - 1;
@@ -221,9 +222,10 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
         Vector& u = sk.updU();
         for (int i = 0; i < nu; ++i)
             u[i] = hermite(steps.u[a * nu + i], steps.u[b * nu + i], steps.ud[a * nu + i], steps.ud[b * nu + i], h, tau);
-        if (nh) {
+        if (nh && histOf != b) {  // (constant over a step: set once per step)
             hist.assign(steps.h.begin() + static_cast<long>(b * nh), steps.h.begin() + static_cast<long>((b + 1) * nh));
             model.setHistory(sk, hist);
+            histOf = b;
         }
     };
     int outputRealizations = 0;
