@@ -130,8 +130,12 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
         std::snprintf(b, sizeof b, "</table><p>Constancy: chi-square %.1f against %.1f (5 %%): %s.", r.constancy_chi2,
                       r.constancy_crit, r.constant ? "constant" : "NOT constant");
         h << b;
-        if (std::isfinite(r.breakpoint_ms)) {
-            std::snprintf(b, sizeof b, " Breakpoint estimate: %.1f ms.", r.breakpoint_ms);
+        if (std::isfinite(r.window_breakpoint_ms)) {
+            std::snprintf(b, sizeof b, " The windows depart from the first at %.1f ms.", r.window_breakpoint_ms);
+            h << b;
+        }
+        if (std::isfinite(r.breakpoint_ms) && r.breakpoint_ms != r.window_breakpoint_ms) {
+            std::snprintf(b, sizeof b, " The named effect's onset: %.1f ms.", r.breakpoint_ms);
             h << b;
         }
         h << "</p>\n";

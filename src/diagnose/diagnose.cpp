@@ -341,6 +341,16 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         R.n_eff.push_back(std::max(10.0, static_cast<double>(N) * (1 - rho) / (1 + rho)));
         nEffTotal += R.n_eff.back();
     }
+    // The fits' standard errors counted every sample as independent; with
+    // correlated residuals the samples carry N_eff / N of that information.
+    {
+        const double inflate = std::sqrt(std::max(1.0, static_cast<double>(N * nc) / nEffTotal));
+        for (auto* c : std::vector<ModelCandidate*>{&nom, &rec})
+            for (double& se : c->fit.se) se *= inflate;
+        for (auto& c : eff)
+            for (double& se : c.fit.se) se *= inflate;
+        R.se_inflation = inflate;
+    }
     auto score = [&](ModelCandidate& c) {
         c.m2logL = 0;
         if (!c.fit.best.ok) { c.m2logL = 1e12; }
@@ -557,6 +567,8 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
             fo.polish_evals = o.quick ? 30 : 60;
             fo.starts = {freeU};
             const FitResult fr = fit(p, fo);
+            // Not inflated by N / N_eff: that comes from the best model's residuals, and
+            // a misfit the windows are there to expose would widen them until it hides.
             R.windows[w] = {a, b, fr.x, fr.se};
             std::lock_guard<std::mutex> l(mu);
             addCost(fr.evaluations, fr.integrator_evaluations, fr.simulated_seconds);
@@ -585,6 +597,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
                 if (std::isfinite(s) && s > 0 && std::abs(R.windows[w].x[i] - R.windows[0].x[i]) > 2 * s)
                     R.breakpoint_ms = R.windows[w].t0 * 1e3;
             }
+        R.window_breakpoint_ms = R.breakpoint_ms;
     }
     // The best effect's own onset is the sharper breakpoint estimate.
     for (const auto& c : R.candidates)
@@ -678,6 +691,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     }
     j["ranked_models"] = cands;
     j["not_applicable"] = r.skipped;
+    j["standard_error_inflation"] = num(r.se_inflation);  // sqrt(N / N_eff): correlated residuals
     j["mimicked_by_recalibration"] = nlohmann::json::array();
     for (const auto& m : r.mimicked)
         j["mimicked_by_recalibration"].push_back({{"effect", m.id}, {"unexplained_fraction", num(m.unexplained)},
@@ -700,7 +714,9 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     json win = json::array();
     for (const auto& w : r.windows) win.push_back({{"t0_ms", w.t0 * 1e3}, {"t1_ms", w.t1 * 1e3}, {"x", w.x}, {"se", w.se}});
     j["windows"] = {{"estimates", win}, {"chi2", num(r.constancy_chi2)}, {"chi2_crit_5pct", num(r.constancy_crit)},
-                    {"constant", r.constant}, {"breakpoint_ms", num(r.breakpoint_ms)}};
+                    {"constant", r.constant}, {"breakpoint_ms", num(r.window_breakpoint_ms)}};
+    j["breakpoint_ms"] = num(r.breakpoint_ms);  // the named effect's onset where it has one, else the windows'
+
     j["evaluations"] = r.evaluations;
     return j;
 }

@@ -107,6 +107,7 @@ struct DiagnosisResult {
     std::vector<std::string> skipped;        // "effect: why not applicable"
     std::vector<MimicCheck> mimicked;     // effects a recalibration reproduces here (not fitted)
     std::vector<double> n_eff;               // per channel
+    double se_inflation = 1;                 // standard errors scaled by sqrt(N / N_eff) (>= 1)
     double threshold = 10;
     std::string threshold_source;
     std::string verdict, verdict_text;       // "none" | "recalibrate" | effect id | "ambiguous"
@@ -116,7 +117,8 @@ struct DiagnosisResult {
     std::vector<WindowEstimate> windows;
     double constancy_chi2 = 0, constancy_crit = 0;
     bool constant = true;
-    double breakpoint_ms = NAN;
+    double breakpoint_ms = NAN;         // the verdict effect's onset where it has one, else window_breakpoint_ms
+    double window_breakpoint_ms = NAN;  // the first window departing from the first by > 2 combined SE
     // Scores on the case's own settings (ISO/TS 18571 total per channel).
     std::vector<std::pair<std::string, double>> score_before, score_after;
     Series series_nominal, series_best;

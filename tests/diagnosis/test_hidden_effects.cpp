@@ -65,6 +65,27 @@ Draw makeDraw(int i, int attempt) {
     return d;
 }
 
+// A synthetic case folder as the diagnosis reads it: the case and its
+// reference channels (only the folder: blind to truth.json).
+struct Synthetic {
+    CaseSpec cs;
+    std::vector<double> t;
+    std::vector<std::pair<std::string, std::vector<double>>> channels;
+};
+Synthetic loadSynthetic(const fs::path& dir) {
+    Synthetic s{loadCase(dir.string()), {}, {}};
+    const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
+    s.t = ref.time();
+    for (const auto& c : ref.columns) s.channels.push_back({c.name, c.values});
+    return s;
+}
+DiagnosisResult diagnoseSynthetic(const fs::path& dir, DiagnoseOptions o) {
+    const Synthetic s = loadSynthetic(dir);
+    o.jobs = 1;
+    o.quick = true;
+    return diagnose(s.cs, s.cs.default_variant, s.t, s.channels, "synthetic", o);
+}
+
 // Synthesizes the draw (redrawn until it changes the response RMS by 5 %),
 // diagnoses it blind and checks the verdict, parameters and gain.
 void checkDraw(const CaseSpec& cs, const std::vector<std::string>& compare, const std::function<Draw(int)>& draw,
@@ -82,14 +103,9 @@ void checkDraw(const CaseSpec& cs, const std::vector<std::string>& compare, cons
     }
     // Blind: only the synthetic case folder goes to the diagnosis.
     const CaseSpec sc = loadCase(dir.string());
-    const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
     DiagnoseOptions o;
-    o.jobs = 1;
     o.windows = 0;
-    o.quick = true;
-    const DiagnosisResult r = diagnose(sc, sc.default_variant, ref.time(), chans, "synthetic", o);
+    const DiagnosisResult r = diagnoseSynthetic(dir, o);
     fs::remove_all(dir);
 
     std::string truth = d.effect;
@@ -178,11 +194,8 @@ TEST(Mimicry, AnAddedHeadMassOnL7sSlipJointIsARescaledStiffnessAndDamping) {
         const fs::path dir = fs::temp_directory_path() / ("neckval_mimic_" + cs.id + "_" + std::to_string(::getpid()));
         fs::remove_all(dir);
         synthesizeCase(cs, {"none", {}, cs.default_variant, 1, 0, compare}, dir.string());  // no noise: grid and scales only
-        const CaseSpec sc = loadCase(dir.string());
-        const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
-        std::vector<std::pair<std::string, std::vector<double>>> chans;
-        for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
-        return std::make_pair(sc, makeFitTarget(sc, ref.time(), chans));  // the folder stays: its drive is read below
+        const Synthetic s = loadSynthetic(dir);
+        return std::make_pair(s.cs, makeFitTarget(s.cs, s.t, s.channels));  // the folder stays: its drive is read below
     };
     const auto [l7, tL7] = target(loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-l7"), {"head_accel_z"});
     const ModelSpec m = l7.modelFor(l7.default_variant);
@@ -215,6 +228,43 @@ TEST(Mimicry, AnAddedHeadMassOnL7sSlipJointIsARescaledStiffnessAndDamping) {
     EXPECT_FALSE(massB9.mimicked);
     fs::remove_all(l7.dir);
     fs::remove_all(b9.dir);
+}
+
+// Sliding-window re-estimation (step 6 of the diagnosis, the seed's "after
+// 95 ms" by hand): L7's free stiffness and damping scales refitted in four
+// windows of its 250 ms. With the slip stiffness decaying to 20 % from
+// 100 ms (30 dB) the windows must not look constant, and the first window
+// that departs from the first must be the one holding the onset or the
+// next (62.5 ms wide: the decay needs a window's worth of motion to show);
+// effect-free data must look constant. Limit seen here: a window's fit
+// still simulates from 0, so late windows estimate a whole history, not
+// the local stiffness (L7: window 3's stiffness scale 1.15, after the decay).
+TEST(Windows, AHiddenStiffnessDecayBreaksConstancyNearItsOnset) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-l7");
+    for (const bool decay : {true, false}) {
+        const fs::path dir = fs::temp_directory_path() / ("neckval_windows_" + std::to_string(decay) + "_" + std::to_string(::getpid()));
+        fs::remove_all(dir);
+        SynthesizeRequest rq{decay ? "stiffness_decay" : "none", {}, cs.default_variant, 77, 30, {"head_accel_z"}};
+        if (decay) rq.set = {{"t0", 100.0}, {"ratio", 0.2}, {"tau", 5.0}};
+        synthesizeCase(cs, rq, dir.string());
+        DiagnoseOptions o;
+        o.windows = 4;
+        o.effects = {"time_offset"};  // the windows are under test, not the effect search
+        const DiagnosisResult r = diagnoseSynthetic(dir, o);
+        fs::remove_all(dir);
+        ASSERT_EQ(r.windows.size(), 4u);
+        std::printf("%s: chi2 %.1f against %.1f, window breakpoint %.1f ms, SE inflation %.2f\n", decay ? "decay" : "none",
+                    r.constancy_chi2, r.constancy_crit, r.window_breakpoint_ms, r.se_inflation);
+        if (decay) {
+            EXPECT_FALSE(r.constant) << "chi2 " << r.constancy_chi2 << " against " << r.constancy_crit;
+            size_t k = 0;  // the window holding the onset
+            while (k + 1 < r.windows.size() && r.windows[k + 1].t0 * 1e3 <= 100.0) ++k;
+            EXPECT_GE(r.window_breakpoint_ms, r.windows[k].t0 * 1e3 - 1e-9);
+            EXPECT_LE(r.window_breakpoint_ms, r.windows[std::min(k + 1, r.windows.size() - 1)].t0 * 1e3 + 1e-9);
+        } else {
+            EXPECT_TRUE(r.constant) << "chi2 " << r.constancy_chi2 << " against " << r.constancy_crit;
+        }
+    }
 }
 
 }  // namespace
