@@ -202,13 +202,15 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
              << (l == 0 ? gnuplotEscape(extras.thin_label) : std::string()) << "\" noenhanced, ";
     const char* colours[] = {"#1565c0", "#ef6c00", "#6a1b9a", "#00838f", "#ad1457", "#558b2f",
                              "#4e342e", "#283593", "#f9a825", "#37474f"};
+    // The reference first, so the simulated curves are drawn over it (a noisy
+    // reference drawn last hid the fits beneath it).
+    if (ref_t)
+        plot << "'" << dat << "' index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title \""
+             << gnuplotEscape(ref_label) << "\" noenhanced" << (curves.empty() ? "" : ", ");
     for (size_t c = 0; c < curves.size(); ++c)
         plot << (c ? ", " : "") << "'" << dat << "' index 0 using 1:" << c + 2 << " with lines lw "
              << (curves.size() == 1 ? 2 : 1.5) << " lc rgb '" << colours[c % 10] << "' title \""
              << gnuplotEscape(curves[c].first) << "\" noenhanced";
-    if (ref_t)
-        plot << ", '" << dat << "' index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title \""
-             << gnuplotEscape(ref_label) << "\" noenhanced";
     // Make sure the overlays are inside the view.
     submitPlotScript(dir, base, gp.str() + plot.str());
 }
