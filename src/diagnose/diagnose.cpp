@@ -716,7 +716,6 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["windows"] = {{"estimates", win}, {"chi2", num(r.constancy_chi2)}, {"chi2_crit_5pct", num(r.constancy_crit)},
                     {"constant", r.constant}, {"breakpoint_ms", num(r.window_breakpoint_ms)}};
     j["breakpoint_ms"] = num(r.breakpoint_ms);  // the named effect's onset where it has one, else the windows'
-
     j["evaluations"] = r.evaluations;
     return j;
 }
