@@ -1,14 +1,12 @@
 #include "diagnose/diagnose.h"
-#include "io/parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <mutex>
 #include <random>
-#include <thread>
 
+#include "io/parallel.h"
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "score/iso18571.h"

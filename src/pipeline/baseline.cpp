@@ -1,9 +1,10 @@
 #include "pipeline/baseline.h"
-#include "score/iso18571.h"
 
 #include <cmath>
 #include <cstdio>
 #include <map>
+
+#include "score/iso18571.h"
 
 namespace neckval {
 using nlohmann::json;
@@ -118,8 +119,8 @@ BaselineCheck checkBaseline(const json& result, const json& expected) {
             }
             // The phase score moves in steps of one sample of shift (a
             // correlation peak between two samples may flip to its
-            // neighbour): one step more for it and its weight of it in the
-            // total.
+            // neighbour): its tolerance grows by one step, the total's by
+            // the phase weight times that step.
             const Iso18571Settings iso;
             const double samples = gsamples.count(s.key()) ? gsamples[s.key()] : 0;
             const double phaseStep = samples > 0 ? iso.kP / (iso.max_shift_fraction * samples) : 0;

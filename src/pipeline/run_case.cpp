@@ -1,11 +1,9 @@
 #include "pipeline/run_case.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 #include "io/parallel.h"
 #include "io/param_range.h"

@@ -1,16 +1,14 @@
 #include "pipeline/sweep.h"
-#include "io/parallel.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
+#include "io/parallel.h"
 #include "io/units.h"
 
 namespace neckval {

@@ -1,12 +1,9 @@
 #include "report/report.h"
-#include "io/parallel.h"
 
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <mutex>
-#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/interrupt.h"
+#include "io/parallel.h"
 #include "io/units.h"
 #include "signal/resample.h"
 
@@ -64,7 +62,6 @@ std::string gnuplotEscape(std::string s) {
     }
     return out;
 }
-
 
 void runGnuplot(const std::vector<PendingPlot>& plots) {
     if (plots.empty()) return;
@@ -400,9 +397,8 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
     // wall time); each writes its own folder, the plot list keeps its order.
     std::vector<std::vector<std::string>> vplots(r.variants.size());
     parallelFor(r.variants.size(), jobs, [&](size_t i) {
-            const VariantResult& v = r.variants[i];
-            if (!v.ok) return;
-            {
+        const VariantResult& v = r.variants[i];
+        if (!v.ok) return;
         PlotBatch batch;  // this variant's plots: one gnuplot process
         const fs::path vd = caseDir / safeName(v.variant);
         fs::create_directories(vd);
@@ -470,7 +466,6 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
             vplots[i].push_back((fs::path(cs.id) / safeName(v.variant) / (xyPlotBase(xp) + ".png")).string());
         }
         batch.draw();
-            }
     });
     for (auto& vp : vplots) files.plots.insert(files.plots.end(), vp.begin(), vp.end());
     // All variants of a case on one plot per channel (a parameter study at a glance).

@@ -104,7 +104,6 @@ void calcSplineSlopes(const double* t, const double* y, int n, double* m) {
     for (int i = n - 2; i >= 0; --i) m[i] = (r[i] - c[i] * m[i + 1]) / b[i];
 }
 
-
 Series simulate(SimbodyModel& model, const SimulationSettings& settings,
                 const std::vector<ChannelSpec>& channels, SimulationStats* stats) {
     const auto wall0 = std::chrono::steady_clock::now();

@@ -37,6 +37,18 @@ std::vector<std::pair<std::string, std::vector<double>>> channelsOf(const CsvTab
     return chans;
 }
 
+// BioSID sim 1 diagnosed against the sim 2 stand-in (quick, no windows),
+// only the effects given.
+DiagnosisResult diagnoseSim1AgainstSim2(const CaseSpec& cs, const std::vector<std::string>& effects) {
+    const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
+    DiagnoseOptions o;
+    o.jobs = 2;
+    o.windows = 0;
+    o.quick = true;
+    o.effects = effects;
+    return diagnose(cs, "sim1", ref.time(), channelsOf(ref), "sim2 stand-in", o);
+}
+
 TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     CaseSpec cs = loadCase(kSrc + "/cases/vdt-10gz-l7");
     for (auto& c : cs.channels) c.compare = c.name == "head_accel_z";
@@ -107,14 +119,8 @@ TEST(Stories, BiosidSim1AgainstSim2NeedsDissipationAndStiffening) {
     FreeParamSpec k{"stiffness_scale", "scale", "1", "1", {"HN.kl1", "HN.kl2", "HN.ku1", "HN.ku2", "NP.kl1", "NP.kl2", "NP.ku1", "NP.ku2"}, 0.3, 2.0};
     FreeParamSpec c{"damping", "value", "N m s/rad", "N m s/rad", {"HN.c", "NP.c"}, 0.0, 0.2 * 180 / M_PI};
     cs.diagnosis.free = {k, c};
-    const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
-    const auto chans = channelsOf(ref);
-    DiagnoseOptions o;
-    o.jobs = 2;
-    o.windows = 0;
-    o.quick = true;
-    o.effects = {"bilinear_stiffness", "hysteresis", "time_offset", "added_head_mass"};
-    const DiagnosisResult r = diagnose(cs, "sim1", ref.time(), chans, "sim2 stand-in", o);
+    const DiagnosisResult r =
+        diagnoseSim1AgainstSim2(cs, {"bilinear_stiffness", "hysteresis", "time_offset", "added_head_mass"});
     double recDamping = 0;
     for (const auto& m : r.candidates)
         if (m.id == "recalibrate") recDamping = m.fit.x.at(1);
@@ -125,21 +131,12 @@ TEST(Stories, BiosidSim1AgainstSim2NeedsDissipationAndStiffening) {
     EXPECT_GT(after, before + 0.2);
 }
 
-
 TEST(Stories, OneFreeParameterIsCalibratedToo) {
     // By default sim1 frees one parameter (its stiffness scale; it has no
     // damping to scale): Simbody's CMA-ES needs two or more, so a single one
     // is scanned on a grid first (`neckval diagnose --variant sim1` once
     // stopped with a CMA-ES range error).
-    const CaseSpec cs = loadCase(kSrc + "/cases/biosid-lateral-hnp");
-    const CsvTable ref = readCsv(kSrc + "/cases/biosid-lateral-hnp/reference/sim2_standin.csv");
-    const auto chans = channelsOf(ref);
-    DiagnoseOptions o;
-    o.jobs = 2;
-    o.windows = 0;
-    o.quick = true;
-    o.effects = {"hysteresis"};
-    const DiagnosisResult r = diagnose(cs, "sim1", ref.time(), chans, "sim2 stand-in", o);
+    const DiagnosisResult r = diagnoseSim1AgainstSim2(loadCase(kSrc + "/cases/biosid-lateral-hnp"), {"hysteresis"});
     const ModelCandidate *nominal = nullptr, *recal = nullptr;
     for (const auto& m : r.candidates) {
         if (m.id == "nominal") nominal = &m;
