@@ -11,6 +11,7 @@ PACKAGES=(
   libnlopt-cxx-dev                      # calibration (local polish)
   libopenmpi-dev openmpi-bin            # distributed sweeps (neckval sweep --mpi under mpirun; optional in CMake)
   python3                               # cases/_tools pulse reconstruction scripts
+  chromium                              # the report opened in a real browser (tests/robustness/test_browser_report)
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

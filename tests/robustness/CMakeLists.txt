@@ -10,3 +10,8 @@ add_dependencies(test_interrupt neckval)
 neckval_add_test(test_determinism test_determinism.cpp LIBS neckval_report)
 # The full validation run end to end: every picture index.html shows exists.
 neckval_add_test(test_full_report test_full_report.cpp)
+# The report in a real browser (headless Chromium over the DevTools pipe):
+# console errors, pictures that do not decode, dead local links; screenshots
+# in build/browser/.
+neckval_add_test(test_browser_report test_browser_report.cpp LIBS nlohmann_json::nlohmann_json PROPERTIES TIMEOUT 900)
+add_dependencies(test_browser_report neckval)
