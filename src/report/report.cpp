@@ -298,6 +298,7 @@ json makeResultJson(const CaseResult& r) {
                   {"sign_convention", cs.input.sign_convention}};
     j["reference"] = {{"file", cs.reference.file}, {"label", cs.reference.label},
                       {"provenance", provenanceJson(cs.reference.origin)}};
+    j["scored"] = r.has_reference;  // a case without a reference is run and reported, never scored
     j["settings"] = {{"t_end_s", num(cs.sim.t_end)}, {"output_dt_s", num(cs.sim.output_dt)},
                      {"integrator", cs.sim.integrator}, {"accuracy", num(cs.sim.accuracy)},
                      {"interval_s", {num(cs.scoring.t_start), num(cs.scoring.t_end)}},
@@ -404,8 +405,9 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
         fs::create_directories(vd);
         std::vector<CsvOutColumn> cols{{"time", "s", &v.series.t}};
         for (const auto& c : v.series.channels) cols.push_back({c.name, c.unit, &c.values});
-        writeCsvAtomic((vd / "series.csv").string(),
-                       {"simulated by neckval: case " + cs.id + ", variant " + safeName(v.variant)}, cols);
+        std::vector<std::string> head{"simulated by neckval: case " + cs.id + ", variant " + safeName(v.variant)};
+        if (!r.has_reference) head.push_back("no reference time series, not scored: " + cs.reference.label);
+        writeCsvAtomic((vd / "series.csv").string(), head, cols);
         for (const auto& ch : cs.channels) {
             std::vector<double> y;
             for (double x : v.series.get(ch.name).values) y.push_back(toDisplay(x, ch.unit));
@@ -540,6 +542,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
             for (const auto& sc : v.scores)
                 h << esc(sc.channel) << " <span class=\"" << esc(sc.iso.grade) << "\">" << fmt(sc.iso.total, "%.3f")
                   << " " << esc(sc.iso.grade) << "</span> ";
+            if (!c->has_reference) h << "no reference time series, not scored: " << esc(c->spec.reference.label);
             h << "</td><td";
             if (!v.requirements.empty())
                 h << " class=\"" << (v.requirementsPassed() == static_cast<int>(v.requirements.size()) ? "pass" : "fail")

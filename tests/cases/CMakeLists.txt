@@ -18,3 +18,10 @@ neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline
 
 # The regression check's own rules (peak-time spread, phase-score step).
 neckval_add_test(test_baseline_check test_baseline_check.cpp LIBS neckval_pipeline)
+
+# The NBDL frontal data's conventions (8, 12, 15 g), on the measured files.
+neckval_add_test(test_nbdl_conventions test_nbdl_conventions.cpp LIBS neckval_io)
+
+# The NBDL 8 g blind prediction: run unscored, then scored after the
+# README's drop-in (tried with the 12 g files as a stand-in; needs python3).
+neckval_add_test(test_nbdl_blind_prediction test_nbdl_blind_prediction.cpp LIBS neckval_report)
