@@ -282,6 +282,7 @@ std::vector<CaseResult> runCases(const std::vector<CaseRequest>& requests, int j
         }
         for (const auto& f : cr.spec.reference.runs)
             cr.runs.push_back(readCsv((std::filesystem::path(cr.spec.dir) / f).lexically_normal().string()));
+        cr.ceiling = scoreHumanCeiling(cr.spec, cr.runs);
         for (const auto& cf : cr.spec.reference.corridors)
             cr.corridors.push_back(readCsv((std::filesystem::path(cr.spec.dir) / cf.file).lexically_normal().string()));
         const auto names = requests[c].variants.empty() ? listVariants(cr.spec) : requests[c].variants;
@@ -313,6 +314,7 @@ std::vector<CaseResult> runCases(const std::vector<CaseRequest>& requests, int j
         CaseResult& cr = results[tasks[i].first];
         VariantResult& slot = cr.variants[tasks[i].second];
         slot = runVariant(cr.spec, cr.has_reference ? &cr.reference : nullptr, slot.variant, {}, &cr.corridors);
+        if (slot.ok) slot.run_scores = scoreAgainstRuns(cr.spec, slot.series, cr.runs);
         const std::lock_guard<std::mutex> lock(mu);
         ++done;
         if (progress) progress(done, static_cast<int>(tasks.size()), cr.spec, slot);

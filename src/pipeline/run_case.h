@@ -10,6 +10,7 @@
 #include "io/csv.h"
 #include "model/series.h"
 #include "model/spec.h"
+#include "pipeline/run_scores.h"
 #include "score/iso18571.h"
 #include "score/metrics.h"
 #include "sim/simulate.h"
@@ -46,6 +47,7 @@ struct VariantResult {
     SimulationStats stats;
     std::vector<ChannelScore> scores;
     std::vector<RequirementResult> requirements;
+    std::vector<RunChannelScore> run_scores;  // against each measured run (run_scores.h)
     int requirementsPassed() const;
 };
 
@@ -55,6 +57,7 @@ struct CaseResult {
     CsvTable reference;  // SI, as loaded
     std::vector<CsvTable> runs;       // individual reference runs
     std::vector<CsvTable> corridors;  // parallel to spec.reference.corridors
+    std::vector<RunChannelScore> ceiling;  // each run against the mean of the others (run_scores.h)
     std::vector<VariantResult> variants;
 };
 

@@ -285,6 +285,23 @@ std::vector<Overlay> overlaysFor(const CaseSpec& cs, const VariantResult& v, con
     return out;
 }
 
+// Per channel (case order): mean, min, max and each run's R.
+json runScoresJson(const CaseSpec& cs, const std::vector<RunChannelScore>& scores) {
+    json out = json::object();
+    for (const auto& ch : cs.channels) {
+        json runs = json::object();
+        double sum = 0, lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (const auto& s : scores)
+            if (s.channel == ch.name) {
+                runs[s.run] = num(s.r);
+                sum += s.r, lo = std::min(lo, s.r), hi = std::max(hi, s.r);
+            }
+        if (runs.empty()) continue;
+        out[ch.name] = {{"mean", num(sum / runs.size())}, {"min", num(lo)}, {"max", num(hi)}, {"runs", runs}};
+    }
+    return out;
+}
+
 }  // namespace
 
 json makeResultJson(const CaseResult& r) {
@@ -299,6 +316,10 @@ json makeResultJson(const CaseResult& r) {
     j["reference"] = {{"file", cs.reference.file}, {"label", cs.reference.label},
                       {"provenance", provenanceJson(cs.reference.origin)}};
     j["scored"] = r.has_reference;  // a case without a reference is run and reported, never scored
+    if (!r.ceiling.empty())
+        j["human_ceiling"] = {{"method", "ISO/TS 18571 R of each measured run against the pointwise mean of the "
+                                         "other runs (leave one out), scoring interval and filter of the case"},
+                              {"channels", runScoresJson(cs, r.ceiling)}};
     j["settings"] = {{"t_end_s", num(cs.sim.t_end)}, {"output_dt_s", num(cs.sim.output_dt)},
                      {"integrator", cs.sim.integrator}, {"accuracy", num(cs.sim.accuracy)},
                      {"interval_s", {num(cs.scoring.t_start), num(cs.scoring.t_end)}},
@@ -348,6 +369,7 @@ json makeResultJson(const CaseResult& r) {
                             {"pass", q.pass}, {"value", num(q.value)}, {"lo", num(q.lo)}, {"hi", num(q.hi)},
                             {"unit", q.value_unit}, {"detail", q.detail}, {"provenance", provenanceJson(q.origin)}});
         jv["requirements"] = reqs;
+        if (!v.run_scores.empty()) jv["per_run_scores"] = runScoresJson(cs, v.run_scores);
         json keys = json::object();
         if (v.ok)
             for (const auto& c : v.series.channels) {
@@ -519,6 +541,29 @@ std::string badge(const std::string& kind) {
 }
 }  // namespace
 
+namespace {
+// "mean (min-max), n" of a channel's per-run R.
+std::string runRange(const std::vector<RunChannelScore>& scores, const std::string& channel) {
+    double sum = 0, lo = HUGE_VAL, hi = -HUGE_VAL;
+    int n = 0;
+    for (const auto& s : scores)
+        if (s.channel == channel) sum += s.r, lo = std::min(lo, s.r), hi = std::max(hi, s.r), ++n;
+    if (!n) return "&ndash;";
+    return fmt(sum / n, "%.3f") + " <small>(" + fmt(lo, "%.2f") + "&ndash;" + fmt(hi, "%.2f") + ", " +
+           std::to_string(n) + " runs)</small>";
+}
+
+// The model beside the human ceiling (pipeline/run_scores.h), per channel.
+void writeCeilingTable(std::ostringstream& h, const CaseResult& c, const VariantResult& v) {
+    h << "<table><tr><th>channel</th><th>model vs mean: R</th><th>model vs each run: R</th>"
+         "<th>human ceiling: each run vs the mean of the others, R</th></tr>\n";
+    for (const auto& sc : v.scores)
+        h << "<tr><td>" << esc(sc.channel) << "</td><td>" << fmt(sc.iso.total, "%.3f") << "</td><td>"
+          << runRange(v.run_scores, sc.channel) << "</td><td>" << runRange(c.ceiling, sc.channel) << "</td></tr>\n";
+    h << "</table>\n";
+}
+}  // namespace
+
 void writeIndexHtml(const RunSummary& s, const std::string& dir) {
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>neckval validation report</title>\n"
@@ -599,6 +644,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
                     h << "</td></tr>\n";
                 }
                 h << "</table>\n";
+                if (!c->ceiling.empty()) writeCeilingTable(h, *c, v);
             }
             if (!v.requirements.empty()) {
                 h << "<table><tr><th>requirement</th><th>value</th><th>limit</th><th>verdict</th><th>source</th></tr>\n";

@@ -25,3 +25,6 @@ neckval_add_test(test_nbdl_conventions test_nbdl_conventions.cpp LIBS neckval_io
 # The NBDL 8 g blind prediction: run unscored, then scored after the
 # README's drop-in (tried with the 12 g files as a stand-in; needs python3).
 neckval_add_test(test_nbdl_blind_prediction test_nbdl_blind_prediction.cpp LIBS neckval_report)
+
+# The human ceiling and the model against each run (pipeline/run_scores.h).
+neckval_add_test(test_run_scores test_run_scores.cpp LIBS neckval_pipeline)
