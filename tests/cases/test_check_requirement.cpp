@@ -1,0 +1,154 @@
+// checkRequirement, each requirement kind on small hand-made series whose
+// answer is known in closed form: one requirement that passes and one that
+// fails per kind, and the value it reports. Series on t = 0 .. 1.2 s in
+// 1 ms steps; the scoring interval is 0 .. 1 s, and every series carries a
+// larger excursion after 1 s, which must be ignored.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/run_case.h"
+
+using namespace neckval;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kG = 9.80665;  // m/s^2 per g
+
+struct Fixture {
+    CaseSpec cs;
+    Series s;
+};
+
+// Channels (SI values): y = 3 sin(pi t) [m] (peak 3 m at 0.5 s), n = -y,
+// r = 2 t [m] (a ramp), q = t^2 [m], a = 20 g constant [m/s^2, shown in g].
+Fixture makeFixture() {
+    Fixture f;
+    f.cs.id = "closed_form";
+    f.cs.path = "test_check_requirement";
+    f.cs.scoring.t_start = 0;
+    f.cs.scoring.t_end = 1.0;
+    for (const char* n : {"y", "n", "r", "q"}) {
+        ChannelSpec c;
+        c.name = n;
+        c.unit = c.si_unit = "m";
+        f.cs.channels.push_back(c);
+    }
+    ChannelSpec a;
+    a.name = "a";
+    a.unit = "g";
+    a.si_unit = "m/s^2";
+    f.cs.channels.push_back(a);
+    for (int k = 0; k <= 1200; ++k) f.s.t.push_back(k * 1e-3);
+    auto add = [&](const char* name, const char* unit, const char* si, auto fn) {
+        SeriesChannel c{name, unit, si, {}};
+        for (double t : f.s.t) c.values.push_back(t > 1.0 + 1e-9 ? 100.0 : fn(t));  // the excursion after 1 s
+        f.s.channels.push_back(c);
+    };
+    add("y", "m", "m", [](double t) { return 3 * std::sin(kPi * t); });
+    add("n", "m", "m", [](double t) { return -3 * std::sin(kPi * t); });
+    add("r", "m", "m", [](double t) { return 2 * t; });
+    add("q", "m", "m", [](double t) { return t * t; });
+    add("a", "g", "m/s^2", [](double) { return 20 * kG; });
+    return f;
+}
+
+RequirementSpec req(const std::string& kind, const std::string& channel) {
+    RequirementSpec r;
+    r.id = kind;
+    r.kind = kind;
+    r.channel = channel;
+    return r;
+}
+
+RequirementResult run(const RequirementSpec& r) {
+    static const Fixture f = makeFixture();
+    return checkRequirement(r, f.cs, f.s);
+}
+
+}  // namespace
+
+TEST(CheckRequirement, PeakWithin) {
+    // max of 3 sin(pi t) on [0, 1]: 3 m at t = 0.5 s, a sample.
+    RequirementSpec r = req("peak_within", "y");
+    r.lo = 2.9, r.hi = 3.1;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, 3.0, 1e-12);  // m; the 100 m after 1 s is outside the interval
+    r.lo = 3.01, r.hi = 3.5;            // the peak is below the band
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, PeakAtMost) {
+    RequirementSpec r = req("peak_at_most", "y");
+    r.hi = 3.0 + 1e-9;
+    EXPECT_TRUE(run(r).pass);
+    r.hi = 2.99;
+    const RequirementResult bad = run(r);
+    EXPECT_FALSE(bad.pass);
+    EXPECT_NEAR(bad.value, 3.0, 1e-12);
+}
+
+TEST(CheckRequirement, CrossingTime) {
+    // r = 2 t reaches 0.5011 m at t = 0.25055 s (between samples; linear
+    // interpolation is exact on a ramp). The value is in ms.
+    RequirementSpec r = req("crossing_time", "r");
+    r.level = 0.5011;
+    r.time = 0.2505, r.time_tol = 1e-4;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, 250.55, 1e-9);  // ms
+    r.time = 0.2503;                      // 0.25 ms early: outside +/- 0.1 ms
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, ValueAtCrossing) {
+    // q = t^2 when r = 2 t reaches 0.5011 m (t = 0.25055 s): 0.062775... m.
+    // Linear interpolation of t^2 errs by at most h^2 / 4 = 2.5e-7 m.
+    const double tc = 0.25055, exact = tc * tc;
+    RequirementSpec r = req("value_at_crossing", "q");
+    r.other_channel = "r";
+    r.level = 0.5011;
+    r.value = exact, r.value_tol = 1e-6;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, exact, 2.5e-7);
+    r.value = exact + 1e-4;  // 100 x the interpolation error off
+    EXPECT_FALSE(run(r).pass);
+    r.value = exact, r.level = 5.0;  // r never reaches 5 m inside the interval: fails, value NaN
+    const RequirementResult never = run(r);
+    EXPECT_FALSE(never.pass);
+    EXPECT_TRUE(std::isnan(never.value));
+}
+
+TEST(CheckRequirement, PeakTargetTakesTheExtremumWithTheTargetsSign) {
+    // n = -3 sin(pi t): its minimum -3 m at 0.5 s.
+    RequirementSpec r = req("peak_target", "n");
+    r.value = -3.0, r.value_tol = 0.01, r.time = 0.5, r.time_tol = 1e-3;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, -3.0, 1e-12);
+    r.time = 0.51;  // right value, 10 ms late
+    EXPECT_FALSE(run(r).pass);
+    r.time = 0.5, r.value = -2.9;  // right time, 0.1 m off
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, HicTarget) {
+    // A constant 20 g: every window gives its length x 20^2.5, so HIC(15 ms)
+    // = 0.015 x 20^2.5 = 26.8328 (the longest window wins).
+    const double hic = 0.015 * std::pow(20.0, 2.5);
+    RequirementSpec r = req("hic_target", "a");
+    r.window = 0.015;
+    r.value = hic, r.value_tol = 0.01;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, hic, 1e-6);
+    r.value = 30.0, r.value_tol = 1.0;  // HIC 26.8 is 3.2 below
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, UnknownKindThrows) {
+    EXPECT_THROW(run(req("peak_maybe", "y")), std::invalid_argument);
+}
