@@ -1,5 +1,5 @@
 add_library(neckval_pipeline STATIC run_case.cpp baseline.cpp sweep.cpp)
-target_link_libraries(neckval_pipeline PUBLIC neckval_io neckval_sim neckval_score neckval_signal nlohmann_json::nlohmann_json
+target_link_libraries(neckval_pipeline PUBLIC neckval_io neckval_sim neckval_score neckval_signal nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE neckval_warnings)
 find_package(Threads REQUIRED)
 target_link_libraries(neckval_pipeline PUBLIC Threads::Threads)

@@ -16,8 +16,9 @@ endforeach()
 # seed 003 energy-dissipation study).
 neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline)
 
-# The regression check's own rules (peak-time spread, phase-score step).
-neckval_add_test(test_baseline_check test_baseline_check.cpp LIBS neckval_pipeline)
+# The regression check's own rules (peak-time spread, phase-score step) and
+# planted changes on a copy of a case (each must fail the check).
+neckval_add_test(test_baseline_check test_baseline_check.cpp LIBS neckval_pipeline neckval_report)
 
 # checkRequirement, each kind on closed-form series.
 neckval_add_test(test_check_requirement test_check_requirement.cpp LIBS neckval_pipeline)
