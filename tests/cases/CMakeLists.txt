@@ -16,9 +16,11 @@ endforeach()
 # seed 003 energy-dissipation study).
 neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline)
 
-# The regression check's own rules (peak-time spread, phase-score step) and
-# planted changes on a copy of a case (each must fail the check).
+# The regression check's own rules (peak-time spread, phase-score step, the
+# tube for a jump) and planted changes on copies of a case (each must fail
+# the check; through the CLI, a failure must leave its series and plots).
 neckval_add_test(test_baseline_check test_baseline_check.cpp LIBS neckval_pipeline neckval_report)
+add_dependencies(test_baseline_check neckval)  # BaselineCli runs the binary
 
 # checkRequirement, each kind on closed-form series.
 neckval_add_test(test_check_requirement test_check_requirement.cpp LIBS neckval_pipeline)

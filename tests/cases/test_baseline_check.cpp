@@ -2,8 +2,10 @@
 //
 // Rules on small hand-made result/baseline pairs: a peak's time is held to
 // two output samples plus its spread (a sharp peak that moves 1 ms fails; a
-// flat top whose argmax jumps does not), and the ISO 18571 phase score may
-// move by one sample of shift, not two.
+// flat top whose argmax jumps does not), the ISO 18571 phase score may
+// move by one sample of shift, not two, and a jump whose time the accuracy
+// places to a sample may move two samples, not five; a "fixed" tolerance
+// survives --write.
 //
 // Planted changes on a copy of cases/biosid-lateral-hnp (variant sim2, one
 // requirement added to the copy) in a temp dir, its baseline written and
@@ -11,13 +13,19 @@
 // unchanged run passes; a changed requirement value (verdict unchanged), a
 // changed curve between the peaks (extrema unchanged) and a changed score
 // (the reference moved, the simulation not) each fail, on the quantity
-// planted and nothing else.
+// planted and nothing else. Through the CLI: a planted curve change exits
+// non-zero and leaves the new series and the plots in --out.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
+#include <fmt/format.h>
+
+#include "../robustness/cli_harness.h"
 #include "io/spec_io.h"
 #include "pipeline/baseline.h"
 #include "report/report.h"
@@ -140,6 +148,12 @@ TEST(BaselineCheck, AJumpTheAccuracyPlacesToASampleMayMoveTwoSamplesNoMore) {
     EXPECT_TRUE(passes(jumpRun(0.0502)));    // two samples later
     EXPECT_FALSE(passes(jumpRun(0.0505)));   // half a millisecond: a real change
     EXPECT_FALSE(passes(jumpRun(0.0500, 0.05)));  // 0.05 N m between the jumps
+    // A tolerance set by hand and marked fixed survives --write; others are re-measured.
+    json previous = b.expected;
+    previous["tolerances"]["channels"]["m"] = {{"abs", 0.1}, {"unit", "N m"}, {"fixed", true}, {"reason", "by hand"}};
+    const Baseline again = makeBaseline({result, run}, {result, tight}, previous);
+    EXPECT_EQ(again.expected["tolerances"]["channels"]["m"]["abs"].get<double>(), 0.1);
+    EXPECT_EQ(makeBaseline({result, run}, {result, tight}, b.expected).expected["tolerances"], b.expected["tolerances"]);
 }
 
 namespace {
@@ -159,18 +173,6 @@ hi = { value = 180, unit = "deg" }
 text = "test fixture: the head's peak rotation relative to the pendulum lies in a wide band"
 provenance = { kind = "assumed", source = "tests/cases/test_baseline_check.cpp, for the planted-change tests" }
 )";
-
-// cases/<kCase> and models/ copied under `root` (the case names its model
-// as ../../models/...).
-std::string copyCase(const fs::path& root) {
-    fs::remove_all(root);
-    fs::create_directories(root / "cases");
-    const fs::path src(NECKVAL_SOURCE_DIR);
-    fs::copy(src / "cases" / kCase, root / "cases" / kCase, fs::copy_options::recursive);
-    fs::copy(src / "models", root / "models", fs::copy_options::recursive);
-    std::ofstream(root / "cases" / kCase / "case.toml", std::ios::app) << kRequirement;
-    return (root / "cases" / kCase).string();
-}
 
 struct CaseRun {
     CaseResult cr;
@@ -203,27 +205,31 @@ bool allContain(const std::vector<std::string>& lines, const std::string& what) 
 class PlantedChange : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
-        root_ = new fs::path(fs::temp_directory_path() / ("neckval_planted_" + std::to_string(::getpid())));
-        dir_ = new std::string(copyCase(*root_));
+        tree_ = new neckval_test::ScratchTree("planted");
+        const fs::path c = tree_->addCase(kCase);
+        std::ofstream(c / "case.toml", std::ios::app) << kRequirement;
+        root_ = new fs::path(tree_->root());
+        dir_ = new std::string(c.string());
         run_ = new CaseRun(runCase(*dir_));
         const CaseRun tight = runCase(*dir_, kBaselineTightAccuracy);
         writeBaselineFiles(*dir_, makeBaseline(run_->view(), tight.view(), json()));
         files_ = new BaselineFiles(readBaselineFiles(*dir_));
     }
     static void TearDownTestSuite() {
-        fs::remove_all(*root_);
-        delete files_, delete run_, delete dir_, delete root_;
+        delete files_, delete run_, delete dir_, delete root_, delete tree_;
     }
     static BaselineCheck check(const json& expected, const CsvTable& series) {
         const BaselineCheck c = checkBaseline(run_->view(), expected, series);
         for (const auto& l : failing(c)) std::printf("  %s\n", l.c_str());
         return c;
     }
+    static neckval_test::ScratchTree* tree_;
     static fs::path* root_;
     static std::string* dir_;
     static CaseRun* run_;
     static BaselineFiles* files_;
 };
+neckval_test::ScratchTree* PlantedChange::tree_ = nullptr;
 fs::path* PlantedChange::root_ = nullptr;
 std::string* PlantedChange::dir_ = nullptr;
 CaseRun* PlantedChange::run_ = nullptr;
@@ -313,4 +319,67 @@ TEST_F(PlantedChange, ChangedScoreFails) {
     EXPECT_FALSE(c.pass);
     EXPECT_TRUE(allContain(f, "sim2 hn_moment score"));
     for (const auto& d : c.curves) EXPECT_TRUE(d.pass) << d.channel;  // the simulation is unchanged
+}
+
+TEST(BaselineCli, AFailingCheckLeavesItsSeriesAndAPlotPerFailingChannel) {
+    // The whole case through `neckval baseline`: --write, then a bump of
+    // 1 N m on sim2's hn_moment in the stored series (86 .. 94 ms, between
+    // its peaks); the check must exit non-zero naming that channel, the
+    // time, the deviation and the tolerance, and leave the new series and
+    // the plots in --out.
+    neckval_test::ScratchTree tree("baseline_cli");
+    const fs::path c = tree.addCase(kCase);
+    const std::string caseArg = std::string("cases/") + kCase;
+    const auto w = neckval_test::runNeckval({"baseline", caseArg, "--write", "--jobs", "2"}, tree.root());
+    ASSERT_EQ(w.code, 0) << w.err;
+    ASSERT_EQ(neckval_test::runNeckval({"baseline", caseArg, "--jobs", "2"}, tree.root()).code, 0);
+    auto split = [](const std::string& l) {
+        std::vector<std::string> f;
+        std::stringstream ss(l);
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        return f;
+    };
+    std::string text;
+    size_t col = 0;
+    for (const auto& l : neckval_test::lines(neckval_test::readText(c / "expected_series.csv"))) {
+        std::vector<std::string> f = split(l);
+        if (l.rfind("time [ms]", 0) == 0)
+            col = static_cast<size_t>(std::find(f.begin(), f.end(), "sim2.hn_moment [N m]") - f.begin());
+        if (!l.empty() && std::isdigit(static_cast<unsigned char>(l[0]))) {
+            ASSERT_LT(col, f.size()) << "no sim2.hn_moment column";
+            const double t = std::stod(f[0]);
+            if (t >= 86 && t <= 94) f[col] = fmt::format("{:.4f}", std::stod(f[col]) + 1.0);
+            text += f[0];
+            for (size_t i = 1; i < f.size(); ++i) text += "," + f[i];
+            text += "\n";
+        } else {
+            text += l + "\n";
+        }
+    }
+    neckval_test::writeText(c / "expected_series.csv", text);
+    const auto r = neckval_test::runNeckval({"baseline", caseArg, "--out", "out", "--jobs", "2"}, tree.root());
+    EXPECT_NE(r.code, 0);
+    std::vector<std::string> fails;
+    for (const auto& l : neckval_test::lines(r.out))
+        if (l.find("FAIL  ") != std::string::npos) fails.push_back(l);
+    ASSERT_EQ(fails.size(), 1u) << r.out;
+    EXPECT_NE(fails[0].find("sim2.hn_moment whole curve"), std::string::npos) << fails[0];
+    EXPECT_NE(fails[0].find("largest deviation -1 N m at"), std::string::npos) << fails[0];
+    EXPECT_NE(fails[0].find("(tol "), std::string::npos) << fails[0];
+    const fs::path dir = tree.root() / "out" / kCase / "baseline";
+    for (const char* f : {"actual_series.csv", "sim2.hn_moment.png", "sim2.hn_moment.svg", "sim2.hn_moment_deviation.png"})
+        EXPECT_TRUE(fs::exists(dir / f)) << f;
+    EXPECT_TRUE(fs::exists(tree.root() / "out" / kCase / "sim2" / "series.csv"));  // the report beside the reference
+    // The new series differs from the planted one only in the bump's rows.
+    auto rows = [](const std::string& t) {  // header and data, without the comments
+        std::vector<std::string> out;
+        for (const auto& l : neckval_test::lines(t))
+            if (l.rfind("#", 0) != 0) out.push_back(l);
+        return out;
+    };
+    const auto now = rows(neckval_test::readText(dir / "actual_series.csv")), stored = rows(text);
+    ASSERT_EQ(now.size(), stored.size());
+    int differ = 0;
+    for (size_t i = 0; i < now.size(); ++i) differ += now[i] != stored[i];
+    EXPECT_EQ(differ, 9);  // 86, 87, ..., 94 ms
 }
