@@ -110,7 +110,7 @@ SynthesizeResult synthesizeCase(const CaseSpec& original, const SynthesizeReques
     fs::create_directories(dst);
     for (const auto& e : fs::directory_iterator(cs.dir)) {
         const auto name = e.path().filename().string();
-        if (name == "expected.json" || name == "reference" || name == "case.toml") continue;
+        if (name == "expected.json" || name == "expected_series.csv" || name == "reference" || name == "case.toml") continue;
         fs::copy(e.path(), dst / name, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
     }
     fs::create_directories(dst / "reference");
