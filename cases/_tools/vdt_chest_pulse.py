@@ -8,18 +8,27 @@ reads it along the spinal (z, up) axis, in g, t = 0 at impact:
   tp < t <= tp + tf  r(t) = 1 + (A - 1) cos^2(pi (t - tp) / (2 tf)) fall to 1 g
   t > tp + tf        r(t) = 1                                      seat at rest on the stop
 The impact speed follows: v0 = int (r - 1) g dt = g (A tp/2 + (A - 1) tf/2 - tp).
-Used with tf = tp (a symmetric haversine; --fall 0, the default). A [g]
-and tp [s] are CALIBRATED (--calibrate) so that ONE published run of the
-case reproduces its published head z peak value and time; every other
-configuration is then a prediction. (A fixed tp = 78.1 ms, the Table 2.1
-mean chest peak time, with A and tf calibrated, was tried: the head peak
-time then hardly depends on tf and the B9 target time cannot be met.)
+One VDT test, one impact speed: the carriage falls freely and is stopped by
+the water decelerator, and the drop height sets the impact speed (seed 000
+sec. 4.1); whatever the subject's compliance, his chest starts at the
+carriage's speed and ends at rest, so the integral above is the same for
+every subject of the nominal 10 Gz test. With --impact-speed V0 the fall
+time follows from A and tp:
+  tf = 2 (V0/g - A tp/2 + tp) / (A - 1),
+and A [g] and tp [s] are CALIBRATED (--calibrate) so that ONE published run
+of the case reproduces its published head z peak value and time; every
+other configuration is then a prediction. Without --impact-speed, tf = tp
+(a symmetric haversine; each subject then implies his own impact speed:
+7.9 m/s for L7, 12.9 m/s for B9, the reconstruction this replaces).
+The shared V0 = 9.183 m/s is DERIVED from the Table 2.1 human mean chest z
+peak (13.49 G at 78.1 ms, 14 subjects "tested under similar conditions")
+with a symmetric haversine ASSUMED for the mean: V0 = g tp (A - 3/2).
 
 Usage:
   vdt_chest_pulse.py --peak A --fall TF [--peak-time 0.0781 --dt 1e-4 --t-end 0.3] --title ... > pulse.csv
-  vdt_chest_pulse.py --calibrate CASE_DIR --variant NAME --target G MS
+  vdt_chest_pulse.py --calibrate CASE_DIR --variant NAME --target G MS [--impact-speed V0]
                      [--neckval build/neckval] [--channel head_accel_z]
-     iterates A, tf (Newton, finite differences) until the variant's peak of
+     iterates A, tp (Newton, finite differences) until the variant's peak of
      the channel is within 0.005 g and 0.05 ms of the target, writing
      CASE_DIR/input/pulse.csv at every step (the final one is kept).
 """
@@ -89,16 +98,29 @@ def main():
     ap.add_argument("--target", type=float, nargs=2, metavar=("G", "MS"))
     ap.add_argument("--channel", default="head_accel_z")
     ap.add_argument("--neckval", default="build/neckval")
+    ap.add_argument("--impact-speed", type=float, default=0.0,
+                    help="V0 [m/s]: the fall time follows from A and tp (0: tf = tp)")
     a = ap.parse_args()
+
+    def fall(A, tp):
+        if not a.impact_speed:
+            return a.fall or tp
+        tf = 2 * (a.impact_speed / G0 - A * tp / 2 + tp) / (A - 1)
+        if tf <= 0:
+            sys.exit(f"vdt_chest_pulse.py: --impact-speed {a.impact_speed} m/s is below what the rise alone "
+                     f"gives (A = {A:.3f} g, tp = {tp * 1e3:.2f} ms): no fall time tf > 0")
+        return tf
     if not a.calibrate:
-        write("/dev/stdout", a.peak, a.peak_time, a.fall or a.peak_time, a.dt, a.t_end, a.title, "")
+        write("/dev/stdout", a.peak, a.peak_time, fall(a.peak, a.peak_time), a.dt, a.t_end, a.title, "")
         return
     path = os.path.join(a.calibrate, "input", "pulse.csv")
     note = f"Calibrated: variant '{a.variant}' reproduces {a.channel} {a.target[0]} g at {a.target[1]} ms."
+    if a.impact_speed:
+        note += f" Impact speed fixed at {a.impact_speed} m/s (shared by every VDT subject)."
     x = [a.peak, a.peak_time]
 
     def f(x):
-        write(path, x[0], x[1], a.fall or x[1], a.dt, a.t_end, a.title, note)
+        write(path, x[0], x[1], fall(x[0], x[1]), a.dt, a.t_end, a.title, note)
         v, t = peak(a.neckval, a.calibrate, a.variant, a.channel)
         return [v - a.target[0], t - a.target[1]], (v, t)
 
@@ -116,7 +138,8 @@ def main():
         dT = (-r[1] * J[0][0] + r[0] * J[1][0]) / det
         x = [x[0] + dA, max(0.01, x[1] + dT)]
     f(x)
-    print(f"calibrated: A = {x[0]:.5f} g, tp = {x[1] * 1e3:.4f} ms", file=sys.stderr)
+    print(f"calibrated: A = {x[0]:.5f} g, tp = {x[1] * 1e3:.4f} ms, tf = {fall(x[0], x[1]) * 1e3:.4f} ms",
+          file=sys.stderr)
 
 
 if __name__ == "__main__":
