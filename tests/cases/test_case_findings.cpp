@@ -333,6 +333,18 @@ TEST(VdtFindings, SlipJointRaisesL7HeadPeak) {
     EXPECT_GT(headZ("vdt-10gz-l7", "viscoelastic").value, headZ("vdt-10gz-l7", "ball_socket").value + 2 * kG);
 }
 
+// Seed 000 line 119: with the GEBOD flexure of Table 2.2 (linear 0,
+// quadratic 5 in-lb/deg^2) the head rotated fully; "In order to reduce the
+// amount of head rotation, increased values of 150 in-lb/degree" were used.
+// Ours, L7 ball-and-socket: 17.3 deg with the Table 2.2 linear term, 2.3
+// deg with 150 in-lb/deg; margin 5 deg. (The seed's chin-to-chest spike at
+// ~140 ms needs a contact model: not tested.)
+TEST(VdtFindings, StifferFlexureReducesL7HeadRotation) {
+    const Series& gebod = run("vdt-10gz-l7", {"ball_socket"}, {"NP.k1=0 in-lb/deg", "HN.k1=0 in-lb/deg"}).at("ball_socket");
+    const Series& estep = run("vdt-10gz-l7", {"ball_socket"}).at("ball_socket");
+    EXPECT_LT(maxOf(estep, "head_rotation").value, maxOf(gebod, "head_rotation").value - 5 * kDeg);
+}
+
 // CONFLICT, seed 000 line 134: Estep's ball-and-socket run peaks at 12.04 G at
 // 76 ms; ours 10.73 G at 81.2 ms (with the slip locked the head follows
 // the chest, whose reconstructed peak is 11.63 G; README). Asserts ours.
@@ -495,14 +507,19 @@ TEST(NamrlFindings, HicWindowAndOcMomentConflict) {
 // The NBDL 15 g frontal model run against the measured mean of 5 runs.
 struct Nbdl {
     Series model;
-    CsvTable mean;
+    CsvTable mean, envelope;
+    std::vector<CsvTable> runs;
 };
 const Nbdl& nbdl() {
     static const Nbdl n = [] {
         const CaseSpec cs = loadCase(kSrc + "/cases/nbdl-frontal-15g");
         const auto r = runCases({{cs, {cs.default_variant}}}, 1).front();
         EXPECT_TRUE(r.variants.front().ok);
-        return Nbdl{r.variants.front().series, r.reference};
+        for (size_t i = 0; i < cs.reference.corridors.size(); ++i)
+            if (cs.reference.corridors[i].method.find("envelope") != std::string::npos)
+                return Nbdl{r.variants.front().series, r.reference, r.corridors[i], r.runs};
+        ADD_FAILURE() << "nbdl-frontal-15g: no envelope corridor";
+        return Nbdl{};
     }();
     return n;
 }
@@ -543,6 +560,63 @@ TEST(NbdlFindings, TooLittleHeadLag) {
     for (size_t k = 0; k < m.time().size(); ++k)
         if (m.time()[k] <= 0.15) lagMean = std::max(lagMean, m.column("head_lag").values[k]);
     EXPECT_LT(maxOf(nbdl().model, "head_lag", 0, 0.15).value, lagMean - 5 * kDeg);
+}
+
+// Seed 002 line 240: the angular acceleration maximum "falls in between the
+// envelopes" (the min/max envelope of the 5 runs, seed 002's definition).
+// Ours: 1596 rad/s^2 at 94 ms, inside [742, 1897] there; checked against
+// the envelope at the model's peak time.
+TEST(NbdlFindings, AngularAccelerationPeakWithinEnvelope) {
+    const Peak p = maxOf(nbdl().model, "head_angaccel_y");
+    const auto& e = nbdl().envelope;
+    const size_t k = std::lower_bound(e.time().begin(), e.time().end(), p.time - 1e-9) - e.time().begin();
+    ASSERT_LT(k, e.time().size());
+    EXPECT_GT(p.value, e.column("head_angaccel_y_lower").values[k]);
+    EXPECT_LT(p.value, e.column("head_angaccel_y_upper").values[k]);
+}
+
+// Seed 002 line 240: for the z acceleration "the maximum and minimum peak
+// accelerations correspond well with the envelopes". Ours: the model's z
+// maximum (17.0 g) and minimum (-17.9 g) within the range of the 5 runs'
+// own maxima (14.6-17.0 g) and minima (-18.6 to -13.5 g), widened by 0.5
+// g (the runs' sampling and noise).
+TEST(NbdlFindings, HeadZPeaksWithinRunPeaks) {
+    double maxLo = INFINITY, maxHi = -INFINITY, minLo = INFINITY, minHi = -INFINITY;
+    for (const auto& r : nbdl().runs) {
+        const auto& v = r.column("head_accel_z").values;
+        double mx = -INFINITY, mn = INFINITY;
+        for (double x : v)
+            if (std::isfinite(x)) mx = std::max(mx, x), mn = std::min(mn, x);
+        maxLo = std::min(maxLo, mx), maxHi = std::max(maxHi, mx), minLo = std::min(minLo, mn), minHi = std::max(minHi, mn);
+    }
+    ASSERT_EQ(nbdl().runs.size(), 5u);
+    const double pad = 0.5 * kG;
+    const double mx = maxOf(nbdl().model, "head_accel_z", 0, 0.2).value;
+    EXPECT_GT(mx, maxLo - pad);
+    EXPECT_LT(mx, maxHi + pad);
+    double mn = INFINITY;
+    const auto& z = nbdl().model.get("head_accel_z").values;
+    for (size_t k = 0; k < z.size(); ++k)
+        if (nbdl().model.t[k] <= 0.2) mn = std::min(mn, z[k]);
+    EXPECT_GT(mn, minLo - pad);
+    EXPECT_LT(mn, minHi + pad);
+}
+
+// Seed 002 line 240: "After 200 ms ... the model still shows oscillating
+// behaviour, while the volunteers apparently tend to bring back their head
+// and neck in an upright position". Ours: after 200 ms the model's head
+// swings back past upright to below -20 deg (-60 deg), while the
+// volunteers' mean stays forward (above +5 deg; it is 20.6 deg at least).
+TEST(NbdlFindings, ModelSwingsBackAfter200ms) {
+    const auto& m = nbdl().mean;
+    double meanMin = INFINITY, modelMin = INFINITY;
+    for (size_t k = 0; k < m.time().size(); ++k)
+        if (m.time()[k] >= 0.2 && m.time()[k] <= 0.3) meanMin = std::min(meanMin, m.column("head_rot_y").values[k]);
+    const auto& r = nbdl().model.get("head_rot_y").values;
+    for (size_t k = 0; k < r.size(); ++k)
+        if (nbdl().model.t[k] >= 0.2 && nbdl().model.t[k] <= 0.3) modelMin = std::min(modelMin, r[k]);
+    EXPECT_LT(modelMin, -20 * kDeg);
+    EXPECT_GT(meanMin, 5 * kDeg);
 }
 
 }  // namespace
