@@ -14,6 +14,7 @@
 #include <cmath>
 #include <map>
 
+#include "io/csv.h"
 #include "io/spec_io.h"
 #include "pipeline/run_case.h"
 
@@ -31,6 +32,11 @@ Peak maxOf(const Series& s, const std::string& ch, double t_lo = -1, double t_hi
     for (size_t k = 0; k < s.t.size(); ++k)
         if (s.t[k] >= t_lo && s.t[k] <= t_hi && v[k] > p.value) p = {v[k], s.t[k]};
     return p;
+}
+Peak minOf(const Series& s, const std::string& ch) {
+    const auto& v = s.get(ch).values;
+    const size_t k = std::min_element(v.begin(), v.end()) - v.begin();
+    return {v[k], s.t[k]};
 }
 // First time after t_from at which the channel crosses `level` going the
 // way `rising` says (linear interpolation); NaN if it never does.
@@ -379,6 +385,44 @@ TEST(VdtFindings, B9InitialValuesAmplitudeConflict) {
     EXPECT_NEAR(p.value / kG, 21.09, 0.05);
 }
 
+// CONFLICT, seed 000 line 239: B9's measured head peaks, z 17.32 G
+// (relative to gravity) at 72 ms and x -2.76 G at 51 ms. Ours, Table 4.2
+// (the calibration run, on Miller's 17.03 G at 80 ms): z 17.03 G at 80.0
+// ms (8 ms late, as Miller's was), x only -0.28 G, at 145.8 ms (the head
+// joint is locked and the neck stays upright). Asserts ours.
+TEST(VdtFindings, B9MeasuredPeaksConflict) {
+    const Series& s = run("vdt-10gz-b9", {"table_4_2"}).at("table_4_2");
+    EXPECT_NEAR(maxOf(s, "head_accel_z").time / kMs, 80.0, 0.3);
+    const Peak x = minOf(s, "head_accel_x");
+    EXPECT_NEAR(x.value / kG, -0.28, 0.02);
+    EXPECT_NEAR(x.time / kMs, 145.8, 0.5);
+}
+
+// Seed 000 line 226: the deceleration "was determined by the initial height
+// of the test seat, the shape of the plunger, and the diameter of the
+// cylinder": one nominal 10 Gz test, one drop height, one impact speed.
+// Whatever the subject's compliance, his chest goes from that speed to
+// rest, so both reconstructed chest pulses must integrate to the same
+// velocity change, and to the impact speed the cases declare. Integrated
+// here from the CSV (trapezoid over the 0.1 ms samples: error < 1e-4 m/s),
+// not through the drive; margin 0.005 m/s.
+TEST(VdtFindings, OneImpactSpeedForBothSubjects) {
+    double speeds[2];
+    int i = 0;
+    for (const char* id : {"vdt-10gz-l7", "vdt-10gz-b9"}) {
+        const CaseSpec cs = loadCase(kSrc + "/cases/" + id);
+        const CsvTable pulse = readCsv(kSrc + "/cases/" + id + "/" + cs.input.file);
+        const auto& t = pulse.time();
+        const auto& a = pulse.column(cs.input.column).values;  // accelerometer reading, SI
+        double dv = 0;
+        for (size_t k = 1; k < t.size(); ++k) dv += 0.5 * (t[k] - t[k - 1]) * (a[k] + a[k - 1] - 2 * kG);
+        EXPECT_NEAR(dv, cs.input.initial_speed, 0.005) << id;
+        EXPECT_NEAR(a.back(), kG, 1e-6) << id << ": the pulse must end with the seat at rest (1 g)";
+        speeds[i++] = cs.input.initial_speed;
+    }
+    EXPECT_EQ(speeds[0], speeds[1]);
+}
+
 // Seed 000 line 259: "the spring constants affect mainly the magnitude of the
 // response, while the viscous coefficients essentially shift the
 // acceleration profile with respect to the time axis" (Miller's one-at-a-
@@ -423,6 +467,7 @@ TEST(VdtFindings, HeadNeckLockBarelyMatters) {
     const Peak a = maxOf(locked.series, "head_accel_z"), b = maxOf(free.series, "head_accel_z");
     EXPECT_NEAR(b.value, a.value, 0.3 * kG);
     EXPECT_NEAR(b.time, a.time, 1 * kMs);
+
 }
 
 // Seed 000 line 404: with c(t), NPs1(t) "the maximum amplitude has been
@@ -446,6 +491,9 @@ TEST(VdtFindings, QuadraticDampingTimeConflict) {
     EXPECT_LT(c2.value, tv.value - 1 * kG);
     EXPECT_NEAR(tv.time / kMs, 83.0, 0.3);
     EXPECT_NEAR(c2.time / kMs, 85.1, 0.3);
+    // and the k2 = 1800 run (seed line 420: 78 ms, 8.3 % after the measured
+    // 72 ms): ours 84.9 ms, 17.9 % after.
+    EXPECT_NEAR(headZ("vdt-10gz-b9", "time_varying_k2_1800").time / kMs, 84.9, 0.3);
 }
 
 // Seed 000 line 420: "the maximum acceleration increased with increasing
