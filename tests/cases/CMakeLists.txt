@@ -34,3 +34,7 @@ neckval_add_test(test_nbdl_blind_prediction test_nbdl_blind_prediction.cpp LIBS 
 
 # The human ceiling and the model against each run (pipeline/run_scores.h).
 neckval_add_test(test_run_scores test_run_scores.cpp LIBS neckval_pipeline)
+
+# docs/source-statements.md against the tests, the cases' requirements and
+# the seeds' lines (the table of every source statement and its check).
+neckval_add_test(test_statements_table test_statements_table.cpp)
