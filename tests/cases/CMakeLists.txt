@@ -12,8 +12,8 @@ foreach(case_file ${NECKVAL_CASE_FILES})
   set_tests_properties(case.${case_id} PROPERTIES LABELS "case" TIMEOUT 900)
 endforeach()
 
-# The sources' qualitative findings, reproduced (seed 001 parametric study,
-# seed 003 energy-dissipation study).
+# The seeds' stated directions and sizes, each a test or a documented
+# conflict (docs/source-statements.md lists them with their seed lines).
 neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline)
 
 # The regression check's own rules (peak-time spread, phase-score step, the
