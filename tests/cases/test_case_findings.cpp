@@ -667,5 +667,96 @@ TEST(NbdlFindings, ModelSwingsBackAfter200ms) {
     EXPECT_GT(meanMin, 5 * kDeg);
 }
 
+// Seed 002's sensitivity study (Table 5, lines 277-301, 341) ran on Deng's
+// frontal impact, whose pulse the project lacks; it is repeated here on the
+// NBDL 15 g frontal pulse, the same model's other frontal input (a PROXY:
+// the table says so). The seed's "influence" has no measure; ours is the
+// largest change over 0-200 ms of the head rotation and of the head cg x
+// and z displacements, each relative to its baseline peak. Its relative
+// column compares with the head mass variation (+0.5 kg): "similar" is
+// read as 0.5-2 times it, "smaller" as below it, "negligible" as below a
+// fifth of it. The variations are the seed's (one side of each).
+double influence(const std::vector<std::string>& sets) {
+    const Series& base = run("nbdl-frontal-15g", {"baseline"}).at("baseline");
+    const Series& s = run("nbdl-frontal-15g", {"baseline"}, sets).at("baseline");
+    double worst = 0;
+    for (const char* ch : {"head_rot_y", "head_disp_x", "head_disp_z"}) {
+        const auto &b = base.get(ch).values, &v = s.get(ch).values;
+        double peak = 0, diff = 0;
+        for (size_t k = 0; k < b.size() && base.t[k] <= 0.2; ++k)
+            peak = std::max(peak, std::abs(b[k])), diff = std::max(diff, std::abs(v[k] - b[k]));
+        worst = std::max(worst, diff / peak);
+    }
+    return worst;
+}
+// Every intervertebral joint's parameters `names`, scaled by f (SI values).
+std::vector<std::string> scaledAtJoints(const std::vector<std::string>& names, double f) {
+    static const ModelSpec m = loadCase(kSrc + "/cases/nbdl-frontal-15g").modelFor("baseline");
+    std::vector<std::string> sets;
+    for (const char* j : {"C7T1", "C6C7", "C5C6", "C4C5", "C3C4", "C2C3", "C1C2", "C0C1"})
+        for (const auto& n : names) {
+            const std::string key = std::string(j) + "." + n;
+            sets.push_back(key + "=" + std::to_string(f * m.params.at(key).scalar()));
+        }
+    return sets;
+}
+double headMassInfluence() { return influence({"head.mass=5.28 kg"}); }
+
+// Seed 002 lines 277, 299, 341: the head mass (+/- 0.5 kg) has a
+// "considerable" ("large", "major") influence. Ours, +0.5 kg: 5.6 % of the
+// peak head rotation and displacement, above 3 % (the other variations
+// are measured against it below).
+TEST(NbdlSensitivity, HeadMassConsiderable) { EXPECT_GT(headMassInfluence(), 0.03); }
+
+// Seed 002 lines 279, 299, 341: one vertebra's mass (50-200 %) "small",
+// "negligible"; line 288 / 299: d33 (50-200 %) "negligible". Ours: C4's
+// mass x2 at 0.13, d33 x2 at 0.11 of the head mass's influence (< 0.2).
+TEST(NbdlSensitivity, VertebraMassAndAxialDampingNegligible) {
+    EXPECT_LT(influence({"C4.mass=0.41 kg"}), 0.2 * headMassInfluence());
+    EXPECT_LT(influence(scaledAtJoints({"d33"}, 2)), 0.2 * headMassInfluence());
+}
+
+// Seed 002 lines 284, 289, 299, 341: the rotational stiffness k55 (80-125 %)
+// and damping d55 (50-200 %) have a "large" influence, d55's "similar" to
+// the head mass's. Ours: k55 x1.25 at 2.6 times (> 0.5), d55 x2 at 0.90
+// times the head mass's (0.5-2).
+TEST(NbdlSensitivity, RotationalStiffnessAndDampingLarge) {
+    const double h = headMassInfluence();
+    EXPECT_GT(influence(scaledAtJoints({"k55_pos", "k55_neg"}, 1.25)), 0.5 * h);
+    const double d55 = influence(scaledAtJoints({"d55"}, 2));
+    EXPECT_GT(d55, 0.5 * h);
+    EXPECT_LT(d55, 2.0 * h);
+}
+
+// Seed 002 lines 280, 282, 287, 291, 293, 299: all vertebral masses together
+// "large"; k11 (80-125 %) moderate, d11 (50-200 %) large and muscle
+// stiffness (50-200 %) moderate, each "smaller" than the head mass. Ours
+// (times the head mass's influence): all masses x2 0.81 (> 0.5); k11 x1.25
+// 0.69, d11 x2 0.35, muscle x2 0.49 (each < 1).
+TEST(NbdlSensitivity, SmallerThanHeadMass) {
+    const double h = headMassInfluence();
+    EXPECT_GT(influence({"C1.mass=0.312 kg", "C2.mass=0.312 kg", "C3.mass=0.312 kg", "C4.mass=0.41 kg",
+                         "C5.mass=0.538 kg", "C6.mass=0.452 kg", "C7.mass=0.8 kg"}),
+              0.5 * h);
+    EXPECT_LT(influence(scaledAtJoints({"k11_pos", "k11_neg"}, 1.25)), h);
+    EXPECT_LT(influence(scaledAtJoints({"d11"}, 2)), h);
+    EXPECT_LT(influence({"muscle.k=6.68e5 N/m^2"}), h);
+}
+
+// CONFLICT, seed 002 lines 283, 299: the compression/tension coefficient k33
+// (80-125 %) has a "negligible" influence; ours, x1.25: 0.28 of the head
+// mass's (the axial stiffness carries the head's z response). Lines 291,
+// 299: the joint factor (90-110 %) has less influence than the head mass;
+// ours, x1.1: 1.38 times it. Lines 285, 301, 341: omitting the coupling
+// coefficients has a "moderate" influence, "somewhat smaller than the
+// influence of the head mass"; ours 1.68 times it. On the NBDL pulse, not
+// Deng's (see above). Asserts ours, 0.03.
+TEST(NbdlSensitivity, AxialStiffnessFactorAndCouplingConflict) {
+    const double h = headMassInfluence();
+    EXPECT_NEAR(influence(scaledAtJoints({"k33_pos", "k33_neg"}, 1.25)) / h, 0.28, 0.03);
+    EXPECT_NEAR(influence(scaledAtJoints({"A"}, 1.1)) / h, 1.38, 0.03);
+    EXPECT_NEAR(influence(scaledAtJoints({"k13", "k15", "k24", "k26", "k35", "k46"}, 0)) / h, 1.68, 0.03);
+}
+
 }  // namespace
 }  // namespace neckval
