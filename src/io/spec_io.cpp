@@ -20,8 +20,8 @@ namespace neckval {
 namespace {
 
 const std::set<std::string> kProvenanceKinds = {"measured", "published", "stated", "derived",
-                                                "assumed", "reconstructed", "model_result",
-                                                "setting"};
+                                                "assumed", "calibrated", "reconstructed",
+                                                "model_result", "setting"};
 
 // A table together with where it is, for error messages.
 class Tbl {
@@ -155,7 +155,7 @@ Provenance readProvenance(const Tbl& t) {
     p.kind = t.str("kind");
     if (!kProvenanceKinds.count(p.kind))
         t.fail("kind", "'" + p.kind + "'; expected one of: measured, published, stated, derived, "
-                       "assumed, reconstructed, model_result, setting");
+                       "assumed, calibrated, reconstructed, model_result, setting");
     p.source = t.str("source");
     if (p.source.empty()) t.fail("source", "is empty; say where the number came from");
     return p;

@@ -573,7 +573,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
          ".good{background:#e8f5e9}.fair{background:#fff8e1}.poor{background:#ffebee}"
          ".prov{font-size:0.75em;padding:1px 5px;border-radius:3px;background:#eee}"
          ".prov-measured{background:#c8e6c9}.prov-published{background:#bbdefb}.prov-model_result{background:#ffe0b2}"
-         ".prov-reconstructed{background:#ffcdd2}.prov-assumed{background:#f8bbd0}"
+         ".prov-calibrated{background:#fff9c4}.prov-reconstructed{background:#ffcdd2}.prov-assumed{background:#f8bbd0}"
          "img.thumb{width:300px;border:1px solid #ddd;margin:2px}</style></head><body>\n";
     h << "<h1>neckval validation report</h1>\n<p>" << s.cases.size() << " cases, wall time "
       << fmt(s.wall_seconds, "%.1f") << " s on " << s.jobs << " thread(s). "

@@ -183,7 +183,7 @@ TEST(Part572Findings, NpStiffeningHeadAccelSizeConflict) {
 // Seed 001 line 57: "Decreasing the NP joint stop ... decreased the period
 // of the head rotation and decreased both the amplitude and period of the
 // chordal displacement". Our stops_L lowers both stops (Table I L: HN 30,
-// NP 45 deg). Margins 10 ms (ours 25 ms) and 0.5 in (ours 1.6 in).
+// NP 45 deg). Margins 10 ms (ours 21 ms) and 0.5 in (ours 1.1 in).
 TEST(Part572Findings, SmallerStopsShortenPeriodsLowerChordal) {
     EXPECT_LT(returnTime(part572("stops_L"), "head_rotation"), returnTime(part572("572"), "head_rotation") - 10 * kMs);
     EXPECT_LT(returnTime(part572("stops_L"), "chordal_displacement"),
@@ -223,12 +223,15 @@ TEST(Part572Findings, HnParametersBarelyMoveHeadAccel) {
         EXPECT_NEAR(accMax(v), accMax("572"), 0.01 * accMax("572")) << v;
 }
 
-// CONFLICT, seed 001 line 57 (all other parameters, little effect on the
-// head acceleration): our smaller stops raise the peak from 38.3 to 93.6 g
-// (the head hits the HN stop, whose stiffness, 3500 in-lb/deg, is ASSUMED;
-// seed 001 gives none). Asserts ours, 0.5 g.
-TEST(Part572Findings, SmallStopsHeadAccelConflict) {
-    EXPECT_NEAR(accMax("stops_L") / kG, 93.6, 0.5);
+// Seed 001 line 57 (all other parameters, little effect on the head
+// acceleration), for the smaller stops: a CALIBRATION, not an independent
+// check. The stop stiffness (not in seed 001) is calibrated on this finding
+// (models/atb-hybrid2-hnp.toml: the stiffest stop, 14 x each joint's 572
+// spring, leaving the peak within 5 %); this test keeps it so: 39.8 against
+// 38.3 g. (The assumed 100 x stops gave 93.6 g.)
+TEST(Part572Findings, SmallStopsHeadAccelCalibrated) {
+    EXPECT_LT(accMax("stops_L"), 1.05 * accMax("572"));
+    EXPECT_NEAR(accMax("stops_L") / kG, 39.8, 0.1);
 }
 
 // CONFLICT, seed 001 line 53: the final data set "predicted head rotation and

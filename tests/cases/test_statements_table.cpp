@@ -73,7 +73,8 @@ std::map<std::string, fs::path> allTests() {
 
 // The references of a check cell: `Suite.Name` tests and `case/id`
 // requirements, each with the kind word before it (test, conflict,
-// calibration, requirement).
+// calibration, requirement). A calibration is a requirement or a test
+// named ...Calibrated.
 struct Ref { std::string kind, name; };
 std::vector<Ref> refsOf(const std::string& check) {
     std::vector<Ref> out;
@@ -96,12 +97,15 @@ TEST(StatementsTable, EveryCheckNamesSomethingThatExists) {
         EXPECT_TRUE(!refs.empty() || marked) << where << ": no test, requirement, 'needs:' or 'untestable:'";
         EXPECT_FALSE(r.ours.empty()) << where;
         for (const auto& ref : refs) {
-            if (ref.kind == "test" || ref.kind == "conflict") {
+            if (ref.kind == "test" || ref.kind == "conflict" || (ref.kind == "calibration" && isTestName(ref.name))) {
                 ASSERT_TRUE(isTestName(ref.name)) << where << ": " << ref.name << " is not Suite.Name";
                 EXPECT_TRUE(tests.count(ref.name)) << where << ": no test " << ref.name << " under tests/";
                 // A conflict test says so in its name; a test named so is listed as one.
                 const bool conflictName = std::regex_search(ref.name, std::regex("(Conflict|Documented)$"));
                 EXPECT_EQ(ref.kind == "conflict", conflictName) << where << ": " << ref.kind << " " << ref.name;
+                if (ref.kind == "calibration") {
+                    EXPECT_TRUE(std::regex_search(ref.name, std::regex("Calibrated$"))) << where << ": " << ref.name;
+                }
             } else {
                 const auto slash = ref.name.find('/');
                 ASSERT_NE(slash, std::string::npos) << where << ": " << ref.name << " is not case/requirement";
