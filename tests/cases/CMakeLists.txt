@@ -12,8 +12,8 @@ foreach(case_file ${NECKVAL_CASE_FILES})
   set_tests_properties(case.${case_id} PROPERTIES LABELS "case" TIMEOUT 900)
 endforeach()
 
-# The sources' qualitative findings, reproduced (seed 001 parametric study,
-# seed 003 energy-dissipation study).
+# The seeds' stated directions and sizes, each a test or a documented
+# conflict (docs/source-statements.md lists them with their seed lines).
 neckval_add_test(test_case_findings test_case_findings.cpp LIBS neckval_pipeline)
 
 # The regression check's own rules (peak-time spread, phase-score step, the
@@ -34,3 +34,7 @@ neckval_add_test(test_nbdl_blind_prediction test_nbdl_blind_prediction.cpp LIBS 
 
 # The human ceiling and the model against each run (pipeline/run_scores.h).
 neckval_add_test(test_run_scores test_run_scores.cpp LIBS neckval_pipeline)
+
+# docs/source-statements.md against the tests, the cases' requirements and
+# the seeds' lines (the table of every source statement and its check).
+neckval_add_test(test_statements_table test_statements_table.cpp)
