@@ -3,13 +3,17 @@
 
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "cli/verbs.h"
+#include "io/version.h"
 
 int main(int argc, char** argv) {
     CLI::App app{
         "neckval: runs documented head-neck impact experiments (case folders) on Simbody,\n"
         "scores them against corridors and published targets, and writes plot reports."};
+    neckval::setCommandLine(std::vector<std::string>(argv, argv + argc));
+    app.set_version_flag("--version", "neckval " + neckval::versionString() + " (git " + neckval::gitCommit() + ")");
     app.require_subcommand(1);
     neckval::addRunVerb(app);
     neckval::addSimulateVerb(app);

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "io/csv.h"
+#include "io/units.h"
 #include "score/iso18571.h"
 #include "score/metrics.h"
 #include "signal/resample.h"
@@ -101,20 +102,23 @@ void addCompareVerb(CLI::App& app) {
             std::cout << out.dump(2) << "\n";
             return;
         }
+        // Printed in the reference file's own unit (the JSON stays SI).
+        const Unit du = refCol->unit.text.empty() ? parseUnit("1") : refCol->unit;
         std::ostringstream text;
         text << "compare " << refCol->name << " (" << ref.path << ") vs " << cmpCol->name << " ("
              << cmp.path << ")\n"
              << "  grid: " << t0 << " .. " << t1 << " s, dt " << step << " s, " << r.t.size()
-             << " samples, linear interpolation; values in SI\n"
+             << " samples, linear interpolation; values in " << (du.text.empty() ? "SI" : du.text) << "\n"
              << "  ISO/TS 18571: R " << iso.total << " (" << iso.grade << ")  Z " << iso.corridor
              << "  EP " << iso.phase << "  EM " << iso.magnitude << "  ES " << iso.slope
              << "  shift " << iso.shift_s << " s\n"
              << "    settings: " << describeIso18571Settings(settings) << "\n"
              << "  Sprague & Geers: M " << sg.M << "  P " << sg.P << "  C " << sg.C << "\n"
-             << "  RMS error " << rms << " (SI)  normalised RMS " << nrms << " (/ max|ref|)\n"
-             << "  peak: reference " << peaks.reference.value << " at " << peaks.reference.time
-             << " s, comparison " << peaks.comparison.value << " at " << peaks.comparison.time
-             << " s (error " << peaks.value_error << ", " << peaks.time_error_s << " s)\n";
+             << "  RMS error " << rms / du.to_si << " " << du.text << "  normalised RMS " << nrms << " (/ max|ref|)\n"
+             << "  peak: reference " << peaks.reference.value / du.to_si << " " << du.text << " at "
+             << peaks.reference.time * 1e3 << " ms, comparison " << peaks.comparison.value / du.to_si << " "
+             << du.text << " at " << peaks.comparison.time * 1e3 << " ms (error " << peaks.value_error / du.to_si
+             << " " << du.text << ", " << peaks.time_error_s * 1e3 << " ms)\n";
         std::cout << text.str();
     });
 }

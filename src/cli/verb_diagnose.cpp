@@ -1,5 +1,6 @@
 // neckval diagnose | synthesize | effects
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
@@ -47,10 +48,10 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
     h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
       << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
-      << " simulations, " << std::snprintf(b, sizeof b, "%.1f", r.wall_seconds) << "";
-    h << b << " s.</p>\n";
-    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (BIC weight " << std::snprintf(b, sizeof b, "%.2f", r.confidence);
-    h << b << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
+      << fmt::format(" simulations, {:.1f} s.</p>\n", r.wall_seconds);
+    // (snprintf's return value was streamed here once: "BIC weight 40.88".)
+    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << fmt::format(" (BIC weight {:.2f}", r.confidence)
+      << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
     h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
       << "</th><th>gain</th></tr>";
     for (size_t i = 0; i < r.score_before.size(); ++i) {
@@ -154,7 +155,7 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
                 for (double v : rc.second) ry.push_back(v * k);
         plotChannel(dir, name, cs.id + ": " + name + " before and after", name + " [" + ch->unit + "]", r.series_nominal.t,
                     {{"nominal", a}, {r.best_id, bb}}, &rt, &ry, r.reference_label, {});
-        h << "<a href=\"" << esc(name) << ".svg\"><img src=\"" << esc(name) << ".png\" alt=\"" << esc(name) << "\"></a>";
+        h << "<a href=\"" << esc(name) << ".png\"><img src=\"" << esc(name) << ".png\" alt=\"" << esc(name) << "\"></a>";
     }
     h << "</p><p><a href=\"diagnosis.json\">diagnosis.json</a></p></body></html>\n";
     writeFileAtomic((fs::path(dir) / "diagnosis.html").string(), h.str());

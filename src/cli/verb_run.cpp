@@ -1,16 +1,21 @@
 // neckval run (--all | CASE_DIR...) [--out DIR] [--jobs N] [--variant NAME]
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
 #include "cli/verbs.h"
 #include "io/interrupt.h"
 #include "io/spec_io.h"
+#include "pipeline/baseline.h"
 #include "pipeline/run_case.h"
+#include "pipeline/verdict.h"
 #include "diagnose/diagnose.h"
 #include "io/atomic_file.h"
 #include "report/report.h"
@@ -37,10 +42,46 @@ std::vector<std::string> listCaseDirs(const std::string& root) {
     return out;
 }
 
+namespace {
+
+// The case's regression status: its stored baseline against this run.
+std::string checkRegression(const CaseResult& r, bool subset) {
+    const fs::path exp = fs::path(r.spec.dir) / "expected.json";
+    if (!fs::exists(exp)) return "no baseline";
+    if (subset) return "not checked (one variant run)";
+    try {
+        const BaselineFiles files = readBaselineFiles(r.spec.dir);
+        const nlohmann::json result = makeResultJson(r);
+        const BaselineCheck c = checkBaseline({result, r}, files.expected, files.series);
+        return c.pass ? fmt::format("pass ({} compared)", c.compared)
+                      : fmt::format("FAIL ({} of {} compared)", c.failed, c.compared);
+    } catch (const std::exception& e) {
+        return std::string("not checked: ") + e.what();
+    }
+}
+
+// The index's verdict table, on stderr: one line a variant. Returns the
+// number of variants whose gating checks fail.
+int printVerdicts(const std::vector<CaseResult>& results, const RunSummary& s) {
+    int failing = 0;
+    std::cerr << "neckval run: verdicts (gating checks must pass; calibration targets are met by construction)\n";
+    for (const auto& f : s.failed_cases) std::cerr << fmt::format("  {:<24} FAILED to load\n", f.dir);
+    for (const auto& r : results)
+        for (const auto& v : r.variants) {
+            const Verdict d = calcVerdict(r, v);
+            failing += d.status == "fail";
+            std::cerr << fmt::format("  {:<24} {:<20} {:<20} {}\n", r.spec.id, v.variant.empty() ? "default" : v.variant,
+                                     describeVerdictStatus(d.status), d.why);
+        }
+    return failing;
+}
+
+}  // namespace
+
 void addRunVerb(CLI::App& app) {
     auto* cmd = app.add_subcommand("run",
         "Run cases (every variant), score them against their references and published "
-        "requirements, and write DIR/<case>/result.json, plots (PNG+SVG) and DIR/index.html.");
+        "requirements, and write DIR/<case>/result.json, plots, a page per case and DIR/index.html (verdicts first).");
     auto all = std::make_shared<bool>(false);
     auto dirs = std::make_shared<std::vector<std::string>>();
     auto out = std::make_shared<std::string>("reports");
@@ -52,6 +93,11 @@ void addRunVerb(CLI::App& app) {
     cmd->add_option("--out", *out, "report folder (default: reports/)");
     cmd->add_option("--jobs,-j", *jobs, "worker threads (default: all cores)")->check(CLI::Range(1, 256));
     cmd->add_option("--variant", *variant, "run only this variant of each case");
+    auto failOn = std::make_shared<std::string>("none");
+    cmd->add_option("--fail-on", *failOn,
+                    "exit non-zero when a variant fails its gating checks (gating); default none: a completed "
+                    "run exits 0")
+        ->check(CLI::IsMember({"none", "gating"}));
     cmd->add_flag("--diagnose", *withDiagnosis,
                   "also diagnose (quick) each case that has a reference time series, linked from the index "
                   "(minutes for the 3-D NBDL model)");
@@ -68,14 +114,24 @@ void addRunVerb(CLI::App& app) {
         if (caseDirs.empty()) throw std::runtime_error("run: no case folders found");
         const auto t0 = std::chrono::steady_clock::now();
         std::vector<CaseRequest> reqs;
+        RunSummary summary;
         for (const auto& d : caseDirs) {
-            CaseRequest r{loadCase(d), {}};
-            if (!variant->empty()) {
-                r.spec.variant(*variant);  // throws with the list if unknown
-                r.variants = {*variant};
+            // A case that cannot be loaded is reported as FAILED; the rest runs.
+            // A folder named on the command line that is not a case stops the run.
+            try {
+                CaseRequest r{loadCase(d), {}};
+                if (!variant->empty()) {
+                    r.spec.variant(*variant);  // throws with the list if unknown
+                    r.variants = {*variant};
+                }
+                reqs.push_back(std::move(r));
+            } catch (const std::exception& e) {
+                if (!*all || !variant->empty()) throw;
+                summary.failed_cases.push_back({d, e.what()});
+                std::cerr << "neckval run: case " << d << " FAILED to load: " << e.what() << "\n";
             }
-            reqs.push_back(std::move(r));
         }
+        if (reqs.empty()) throw std::runtime_error("run: no case could be loaded");
         std::cerr << "neckval run: " << reqs.size() << " case(s) on " << *jobs << " thread(s)\n";
         const auto results = runCases(reqs, *jobs, [](int done, int total, const CaseSpec& cs,
                                                       const VariantResult& v) {
@@ -83,8 +139,8 @@ void addRunVerb(CLI::App& app) {
                          v.variant.c_str(), v.ok ? "ok" : "FAILED", v.stats.wall_seconds);
             if (!v.ok) std::fprintf(stderr, "          %s\n", v.failure.c_str());
         });
-        RunSummary summary;
         summary.jobs = *jobs;
+        for (const auto& r : results) summary.regression[r.spec.id] = checkRegression(r, !variant->empty());
         int failed = 0;
         for (const auto& r : results)
             for (const auto& v : r.variants) failed += !v.ok;
@@ -94,7 +150,18 @@ void addRunVerb(CLI::App& app) {
                 bool compared = false;
                 for (const auto& c : cs.channels) compared |= c.compare;
                 if (!r.has_reference || !compared) return;
-                std::cerr << "  diagnosing " << cs.id << " [" << cs.default_variant << "]\n";
+                // The variant that scores worst is the one worth diagnosing (not
+                // a self-check: the reference's own variant has nothing to find).
+                std::string worst = cs.default_variant;
+                double worstR = HUGE_VAL;
+                for (const auto& v : r.variants) {
+                    const Verdict d = calcVerdict(r, v);
+                    if (v.ok && d.scored && d.status != "self-check" && d.mean_r < worstR) {
+                        worstR = d.mean_r;
+                        worst = v.variant;
+                    }
+                }
+                std::cerr << "  diagnosing " << cs.id << " [" << worst << ", the worst-scoring variant]\n";
                 std::vector<std::pair<std::string, std::vector<double>>> chans;
                 for (const auto& c : r.reference.columns) chans.push_back({c.name, c.values});
                 DiagnoseOptions o;
@@ -102,7 +169,7 @@ void addRunVerb(CLI::App& app) {
                 o.windows = 0;
                 o.quick = true;
                 o.progress = [](const std::string& s) { std::cerr << "    " << s << "\n"; };
-                const DiagnosisResult d = diagnose(cs, cs.default_variant, r.reference.time(), chans, cs.reference.label, o);
+                const DiagnosisResult d = diagnose(cs, worst, r.reference.time(), chans, cs.reference.label, o);
                 const std::string dir = (fs::path(caseDir) / "diagnosis").string();
                 const nlohmann::json j = toJson(d, cs);
                 fs::create_directories(dir);
@@ -117,9 +184,15 @@ void addRunVerb(CLI::App& app) {
             awaitInterruptExit();  // the signal thread reports and exits
         }
         const fs::path target = reportDirPath(*out);
+        const int gatesFailing = printVerdicts(results, summary);
         std::cerr << "neckval run: report in " << (target / "index.html").string() << " ("
                   << summary.wall_seconds << " s)\n";
+        if (!summary.failed_cases.empty())
+            throw std::runtime_error(std::to_string(summary.failed_cases.size()) +
+                                     " case folder(s) could not be loaded; the others are in the report");
         if (failed) throw std::runtime_error(std::to_string(failed) + " simulation(s) failed; see the report");
+        if (*failOn == "gating" && gatesFailing)
+            throw std::runtime_error(std::to_string(gatesFailing) + " variant(s) fail gating checks (--fail-on gating)");
     });
 }
 

@@ -1,4 +1,5 @@
 #include "io/spec_io.h"
+#include "model/suggest.h"
 
 #include <algorithm>
 #include <cmath>
@@ -600,6 +601,21 @@ void readDiagnosis(const Tbl& d, CaseSpec& cs) {
 }  // namespace
 
 CaseSpec loadCase(const std::string& case_dir) {
+    std::error_code dirEc;
+    if (!fs::exists(fs::path(case_dir) / "case.toml", dirEc)) {
+        // A mistyped case folder: name the nearest case folders beside it.
+        std::vector<std::string> siblings;
+        fs::path given = fs::path(case_dir).lexically_normal();
+        if (given.filename().empty()) given = given.parent_path();  // "cases/x/"
+        const fs::path parent = given.parent_path();
+        const fs::path scan = parent.empty() ? fs::path(".") : parent;
+        if (fs::is_directory(scan, dirEc))
+            for (const auto& e : fs::directory_iterator(scan, dirEc))
+                if (fs::exists(e.path() / "case.toml")) siblings.push_back(e.path().filename().string());
+        std::sort(siblings.begin(), siblings.end());
+        const std::string name = given.filename().string();
+        throw SpecError(case_dir + ": not a case folder (no case.toml)" + describeNearestNames(name, siblings));
+    }
     CaseSpec cs;
     cs.dir = case_dir;
     cs.path = (fs::path(case_dir) / "case.toml").string();
@@ -687,8 +703,9 @@ CaseSpec loadCase(const std::string& case_dir) {
     cs.scoring.filter_variant = sc.str("filter", false, cs.scoring.filter_variant);
 
     const Tbl ref = top.sub("reference", false);
-    ref.allowOnly({"file", "label", "provenance", "runs", "corridor"});
+    ref.allowOnly({"file", "label", "provenance", "runs", "corridor", "self_variant"});
     cs.reference.file = ref.str("file", false);
+    cs.reference.self_variant = ref.str("self_variant", false);
     cs.reference.label = ref.str("label", false, "reference");
     if (ref.has("provenance")) cs.reference.origin = readProvenance(ref.sub("provenance"));
     if (ref.has("runs")) {
@@ -732,7 +749,8 @@ CaseSpec loadCase(const std::string& case_dir) {
     for (const Tbl& rt : top.arrayOfTables("requirement", false)) {
         RequirementSpec r;
         rt.allowOnly({"id", "kind", "channel", "other_channel", "text", "level", "time",
-                      "time_tol", "value", "value_tol", "lo", "hi", "window", "variants", "provenance"});
+                      "time_tol", "value", "value_tol", "lo", "hi", "window", "variants", "provenance",
+                      "role", "role_reason"});
         r.variants = rt.strings("variants");
         r.id = rt.str("id");
         r.kind = rt.str("kind");
@@ -740,6 +758,11 @@ CaseSpec loadCase(const std::string& case_dir) {
         if (!chNames.count(r.channel)) rt.fail("channel", "'" + r.channel + "' is not a channel of this case");
         r.text = rt.str("text");
         r.origin = readProvenance(rt.sub("provenance"));
+        r.role = rt.str("role");
+        if (r.role != "gating" && r.role != "calibration" && r.role != "informational")
+            rt.fail("role", "'" + r.role + "'; expected gating (an independent check), calibration (met by "
+                            "construction: an input or parameter was tuned on it) or informational (monitored)");
+        r.role_reason = rt.str("role_reason", r.role == "calibration");
         const ChannelSpec* ch = nullptr;
         for (const auto& x : cs.channels)
             if (x.name == r.channel) ch = &x;
@@ -845,6 +868,11 @@ CaseSpec loadCase(const std::string& case_dir) {
             for (const auto& v : cs.variants) found = found || v.name == vn;
             if (!found) top.arrayOfTables("requirement", false)[i].fail("variants", "'" + vn + "' is not a variant of this case");
         }
+    if (!cs.reference.self_variant.empty()) {
+        bool found = false;
+        for (const auto& v : cs.variants) found = found || v.name == cs.reference.self_variant;
+        if (!found) ref.fail("self_variant", "'" + cs.reference.self_variant + "' is not a variant of this case");
+    }
     if (top.has("diagnosis")) readDiagnosis(top.sub("diagnosis"), cs);
     cs.default_variant = c.str("default_variant", false);
     if (!cs.default_variant.empty()) {

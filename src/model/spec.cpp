@@ -1,5 +1,7 @@
 #include "model/spec.h"
 
+#include "model/suggest.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -75,8 +77,13 @@ const VariantSpec& CaseSpec::variant(const std::string& name) const {
     for (const auto& v : variants)
         if (v.name == name) return v;
     std::string known;
-    for (const auto& v : variants) known += (known.empty() ? "" : ", ") + v.name;
-    throw std::invalid_argument(path + ": no variant '" + name + "' (variants: " + known + ")");
+    std::vector<std::string> names;
+    for (const auto& v : variants) {
+        known += (known.empty() ? "" : ", ") + v.name;
+        names.push_back(v.name);
+    }
+    throw std::invalid_argument(path + ": no variant '" + name + "'" + describeNearestNames(name, names) +
+                                " (variants: " + known + ")");
 }
 
 ModelSpec CaseSpec::modelFor(const std::string& variant_name) const {

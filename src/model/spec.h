@@ -147,6 +147,13 @@ struct RequirementSpec {
     // The variants it applies to (empty: all); a published model result
     // belongs to the configuration it was computed for.
     std::vector<std::string> variants;
+    // What a pass means (docs/case-format.md, "Requirement roles"):
+    // "gating" (an independent check the model must pass), "calibration"
+    // (met by construction: an input or parameter was tuned on it or on its
+    // neighbour; never counted as a pass), "informational" (monitored: a
+    // stated finding, an assumed criterion, a different population).
+    std::string role;
+    std::string role_reason;  // why this role (required for calibration)
     bool appliesTo(const std::string& variant) const {
         if (variants.empty()) return true;
         for (const auto& v : variants)
@@ -170,6 +177,9 @@ struct ReferenceSpec {
     std::string file;  // CSV, columns named like channels; may be empty
     Provenance origin;
     std::string label; // shown on plots, e.g. "sim2 model result (stand-in)"
+    // The variant whose own output the reference is (BioSID: sim2 made the
+    // stand-in): its scores are a self-check, never validation.
+    std::string self_variant;
     std::vector<std::string> runs;             // individual runs (CSV, same columns), plotted thin
     std::vector<CorridorFileSpec> corridors;   // scored: fraction of time inside
 };

@@ -93,6 +93,8 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
     out.channel = r.channel;
     out.text = r.text;
     out.origin = r.origin;
+    out.role = r.role;
+    out.role_reason = r.role_reason;
     const ChannelSpec& ch = channelSpec(cs, r.channel);
     out.unit = ch.unit;
     const double toDisp = 1.0 / parseUnit(ch.unit).to_si;

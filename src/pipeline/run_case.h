@@ -36,6 +36,7 @@ struct RequirementResult {
     double lo = 0, hi = 0;     // the accepted range, same unit
     std::string value_unit;    // unit of value/lo/hi
     std::string detail;
+    std::string role, role_reason;  // RequirementSpec's: gating, calibration, informational
     Provenance origin;
 };
 

@@ -18,6 +18,8 @@
 #include "io/units.h"
 #include "signal/resample.h"
 
+#include <fmt/format.h>
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -66,16 +68,29 @@ std::string gnuplotEscape(std::string s) {
 void runGnuplot(const std::vector<PendingPlot>& plots) {
     if (plots.empty()) return;
     // One gnuplot process for several scripts: starting gnuplot (fonts,
-    // cairo) costs more than drawing one plot; each script begins with reset.
-    std::string cmd = "gnuplot";
-    for (const auto& p : plots) cmd += " \"" + p.script + "\"";
-    cmd += " 2>&1";
+    // cairo) costs more than drawing one plot. The kept scripts name their
+    // files relative to their own folder (`gnuplot x.gp` there redraws
+    // x.png); this driver enters each folder and draws into x.png.tmp,
+    // renamed into place once every plot of the batch is drawn.
+    std::ostringstream drv;
+    for (const auto& p : plots) {
+        const fs::path script(p.script);
+        drv << "cd '" << fs::absolute(script.parent_path()).string() << "'\noutfile = '" << script.stem().string()
+            << ".png.tmp'\nload '" << script.filename().string() << "'\n";
+    }
+    const std::string driver = plots.front().script + ".driver.tmp";
+    writeFileAtomic(driver, drv.str());
+    const std::string cmd = "gnuplot \"" + driver + "\" 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
-    if (!p) throw std::runtime_error("cannot start gnuplot (is gnuplot-nox installed?)");
+    if (!p) {
+        fs::remove(driver);
+        throw std::runtime_error("cannot start gnuplot (is gnuplot-nox installed?)");
+    }
     std::string out;
     char buf[512];
     while (fgets(buf, sizeof buf, p)) out += buf;
     const int rc = pclose(p);
+    fs::remove(driver);
     if (rc != 0 || !out.empty())
         throw std::runtime_error("gnuplot failed on " + plots.front().script +
                                  (plots.size() > 1 ? " (or the " + std::to_string(plots.size() - 1) + " after it)" : "") +
@@ -92,17 +107,18 @@ void submitPlot(PendingPlot p) {
     else runGnuplot({p});
 }
 
-// Writes dir/base.gp: `body` (settings and one plot command) drawn to
-// base.png, then replotted to base.svg (both via .tmp, renamed when drawn).
+// Writes dir/base.gp: `body` (settings and one plot command, file names
+// relative to dir) drawn to base.png (the driver of runGnuplot sets
+// `outfile` to a staging name; run by hand the script writes base.png).
 void submitPlotScript(const std::string& dir, const std::string& base, const std::string& body) {
     const fs::path d(dir);
     const std::string script = (d / (base + ".gp")).string();
-    writeFileAtomic(script, "reset\nset terminal pngcairo size 960,600 font 'DejaVu Sans,11'\nset output '" +
-                                (d / (base + ".png.tmp")).string() + "'\n" + body + "\n" +
-                                "set terminal svg size 960,600 dynamic font 'DejaVu Sans,11'\nset output '" +
-                                (d / (base + ".svg.tmp")).string() + "'\nreplot\nunset output\n");
-    submitPlot({script,
-                {{d / (base + ".png.tmp"), d / (base + ".png")}, {d / (base + ".svg.tmp"), d / (base + ".svg")}}});
+    writeFileAtomic(script, "# neckval plot: `gnuplot " + base + ".gp` in this folder redraws " + base +
+                                ".png from " + base + ".dat\nreset\nif (!exists(\"outfile\")) outfile = '" + base +
+                                ".png'\nset terminal pngcairo size " + std::to_string(kPlotWidth) + "," +
+                                std::to_string(kPlotHeight) + " font 'DejaVu Sans,10'\nset output outfile\n" + body +
+                                "\nunset output\nundefine outfile\n");
+    submitPlot({script, {{d / (base + ".png.tmp"), d / (base + ".png")}}});
 }
 
 }  // namespace
@@ -149,11 +165,16 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
             os << "\n\n";
             for (size_t k = 0; k < l.t.size(); ++k) os << l.t[k] * 1e3 << ' ' << l.y[k] << '\n';
         }
+        for (const auto& b : extras.iso_corridors) {
+            os << "\n\n";
+            for (size_t k = 0; k < b.t.size(); ++k) os << b.t[k] * 1e3 << ' ' << b.lo[k] << ' ' << b.hi[k] << '\n';
+        }
         writeFileAtomic(dat, os.str());
     }
+    const std::string datRel = "'" + base + ".dat'";
     std::ostringstream gp;
     gp << "set datafile commentschars '#'\n"
-       << "set grid lc rgb '#dddddd'\nset key outside below\n"
+       << "set grid lc rgb '#dddddd'\nset key outside below horizontal maxcols 3 font ',8' samplen 2\n"
        << "set xlabel 'time [ms]'\nset ylabel \"" << gnuplotEscape(ylabel) << "\" noenhanced\n";
     {
         // A constant curve (e.g. a locked joint's zero) gives gnuplot an
@@ -177,8 +198,22 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
             gp << "set yrange [" << lo - m << ":" << hi + m << "]\n";
         }
     }
-    gp << "set title \"" << gnuplotEscape(title) << "\" noenhanced\n";
+    gp << "set title \"" << gnuplotEscape(title)
+       << (extras.score_label.empty() ? "" : "\\n" + gnuplotEscape(extras.score_label)) << "\" noenhanced\n";
     int obj = 1;
+    if (extras.interval_t1 > extras.interval_t0 && !t_s.empty()) {
+        // Grey where the score does not look (before and after the interval).
+        const double a = extras.interval_t0 * 1e3, b = extras.interval_t1 * 1e3;
+        const double first = t_s.front() * 1e3, last = t_s.back() * 1e3;
+        if (a > first)
+            gp << "set object " << obj++ << " rect from " << first << ", graph 0 to " << a
+               << ", graph 1 fc rgb '#e0e0e0' fs solid 0.6 noborder behind\n";
+        if (b < last)
+            gp << "set object " << obj++ << " rect from " << b << ", graph 0 to " << last
+               << ", graph 1 fc rgb '#e0e0e0' fs solid 0.6 noborder behind\n";
+        gp << "set label " << obj++ << " \"scored " << a << "-" << b << " ms\" at " << b
+           << ", graph 0.04 right offset -0.5,0 font ',9' tc rgb '#616161' noenhanced front\n";
+    }
     for (const auto& o : overlays) {
         gp << "set object " << obj++ << " rect from " << o.x0 << "," << o.y0 << " to " << o.x1 << ","
            << o.y1 << " fc rgb '" << (o.pass ? "#2e7d32" : "#c62828")
@@ -189,25 +224,45 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
     }
     std::ostringstream plot;
     plot << "plot ";
-    const char* bandColours[] = {"#90caf9", "#ffcc80", "#ce93d8"};
-    int idx = 2;
-    for (size_t b = 0; b < extras.bands.size(); ++b, ++idx)
-        plot << "'" << dat << "' index " << idx << " using 1:2:3 with filledcurves fc rgb '" << bandColours[b % 3]
-             << "' fs transparent solid 0.35 noborder title \"" << gnuplotEscape(extras.bands[b].label) << "\" noenhanced, ";
-    for (size_t l = 0; l < extras.thin.size(); ++l, ++idx)
-        plot << "'" << dat << "' index " << idx << " using 1:2 with lines lw 1 lc rgb '#9e9e9e' title \""
+    const int bandIdx = 2, thinIdx = bandIdx + static_cast<int>(extras.bands.size());
+    const int isoIdx = thinIdx + static_cast<int>(extras.thin.size());
+    // ISO/TS 18571 corridors first (lightest), then the case's corridors,
+    // widest first (an envelope painted after a +/-1 SD band hid it).
+    const char* isoColours[] = {"#f1f8e9", "#c5e1a5"};
+    for (size_t b = 0; b < extras.iso_corridors.size(); ++b)
+        plot << datRel << " index " << isoIdx + static_cast<int>(b) << " using 1:2:3 with filledcurves fc rgb '"
+             << isoColours[b % 2] << "' fs solid 1.0 noborder title \"" << gnuplotEscape(extras.iso_corridors[b].label)
+             << "\" noenhanced, ";
+    std::vector<size_t> bandOrder(extras.bands.size());
+    for (size_t b = 0; b < bandOrder.size(); ++b) bandOrder[b] = b;
+    auto width = [&](size_t b) {
+        double w = 0;
+        for (size_t k = 0; k < extras.bands[b].t.size(); ++k) w += extras.bands[b].hi[k] - extras.bands[b].lo[k];
+        return w;
+    };
+    std::stable_sort(bandOrder.begin(), bandOrder.end(), [&](size_t a, size_t b) { return width(a) > width(b); });
+    const char* bandColours[] = {"#bbdefb", "#ffb74d", "#ce93d8"};
+    for (size_t o = 0; o < bandOrder.size(); ++o) {
+        const size_t b = bandOrder[o];
+        plot << datRel << " index " << bandIdx + static_cast<int>(b) << " using 1:2:3 with filledcurves fc rgb '"
+             << bandColours[o % 3] << "' fs transparent solid " << (o ? 0.45 : 0.6) << " border lc rgb '"
+             << bandColours[o % 3] << "' title \"" << gnuplotEscape(extras.bands[b].label) << "\" noenhanced, ";
+    }
+    for (size_t l = 0; l < extras.thin.size(); ++l)
+        plot << datRel << " index " << thinIdx + static_cast<int>(l) << " using 1:2 with lines lw 1 lc rgb '#9e9e9e' title \""
              << (l == 0 ? gnuplotEscape(extras.thin_label) : std::string()) << "\" noenhanced, ";
     const char* colours[] = {"#1565c0", "#ef6c00", "#6a1b9a", "#00838f", "#ad1457", "#558b2f",
                              "#4e342e", "#283593", "#f9a825", "#37474f"};
     // The reference first, so the simulated curves are drawn over it (a noisy
     // reference drawn last hid the fits beneath it).
     if (ref_t)
-        plot << "'" << dat << "' index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title \""
+        plot << datRel << " index 1 using 1:2 with lines lw 2 dt 2 lc rgb '#000000' title \""
              << gnuplotEscape(ref_label) << "\" noenhanced" << (curves.empty() ? "" : ", ");
+    // Many curves (a parameter study): ten colours, then a new dash pattern.
     for (size_t c = 0; c < curves.size(); ++c)
-        plot << (c ? ", " : "") << "'" << dat << "' index 0 using 1:" << c + 2 << " with lines lw "
-             << (curves.size() == 1 ? 2 : 1.5) << " lc rgb '" << colours[c % 10] << "' title \""
-             << gnuplotEscape(curves[c].first) << "\" noenhanced";
+        plot << (c ? ", " : "") << datRel << " index 0 using 1:" << c + 2 << " with lines lw "
+             << (curves.size() == 1 ? 2 : 1.5) << " dt " << 1 + (c / 10) % 5 << " lc rgb '" << colours[c % 10]
+             << "' title \"" << gnuplotEscape(curves[c].first) << "\" noenhanced";
     // Make sure the overlays are inside the view.
     submitPlotScript(dir, base, gp.str() + plot.str());
 }
@@ -215,6 +270,7 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
 void plotXY(const std::string& dir, const std::string& base, const std::string& title, const std::string& xlabel,
             const std::string& ylabel, const std::vector<PlotLine>& curves, const std::vector<PlotLine>& thin) {
     const std::string dat = (fs::path(dir) / (base + ".dat")).string();
+    const std::string datRel = "'" + base + ".dat'";
     std::ostringstream os;
     int blocks = 0;
     for (const auto* set : {&thin, &curves})
@@ -227,13 +283,13 @@ void plotXY(const std::string& dir, const std::string& base, const std::string& 
     plot << "plot ";
     int idx = 0;
     for (size_t k = 0; k < thin.size(); ++k, ++idx)
-        plot << (idx ? ", " : "") << "'" << dat << "' index " << idx << " using 1:2 with lines lw 1 lc rgb '#9e9e9e' title \""
+        plot << (idx ? ", " : "") << datRel << " index " << idx << " using 1:2 with lines lw 1 lc rgb '#9e9e9e' title \""
              << (k == 0 ? std::to_string(thin.size()) + " measured runs" : "") << "\" noenhanced";
     const char* colours[] = {"#1565c0", "#000000", "#ef6c00"};
     for (size_t k = 0; k < curves.size(); ++k, ++idx)
-        plot << (idx ? ", " : "") << "'" << dat << "' index " << idx << " using 1:2 with lines lw 2 " << (k ? "dt 2 " : "")
+        plot << (idx ? ", " : "") << datRel << " index " << idx << " using 1:2 with lines lw 2 " << (k ? "dt 2 " : "")
              << "lc rgb '" << colours[k % 3] << "' title \"" << gnuplotEscape(curves[k].label) << "\" noenhanced";
-    const std::string head = "set grid lc rgb '#dddddd'\nset key outside below\nset xlabel \"" + gnuplotEscape(xlabel) +
+    const std::string head = "set grid lc rgb '#dddddd'\nset key outside below horizontal maxcols 3 font ',8' samplen 2\nset xlabel \"" + gnuplotEscape(xlabel) +
                              "\" noenhanced\nset ylabel \"" + gnuplotEscape(ylabel) + "\" noenhanced\nset title \"" +
                              gnuplotEscape(title) + "\" noenhanced\n";
     submitPlotScript(dir, base, head + plot.str());
@@ -367,7 +423,8 @@ json makeResultJson(const CaseResult& r) {
         for (const auto& q : v.requirements)
             reqs.push_back({{"id", q.id}, {"kind", q.kind}, {"channel", q.channel}, {"text", q.text},
                             {"pass", q.pass}, {"value", num(q.value)}, {"lo", num(q.lo)}, {"hi", num(q.hi)},
-                            {"unit", q.value_unit}, {"detail", q.detail}, {"provenance", provenanceJson(q.origin)}});
+                            {"unit", q.value_unit}, {"detail", q.detail}, {"role", q.role},
+                            {"role_reason", q.role_reason}, {"provenance", provenanceJson(q.origin)}});
         jv["requirements"] = reqs;
         if (!v.run_scores.empty()) jv["per_run_scores"] = runScoresJson(cs, v.run_scores);
         json keys = json::object();
@@ -439,14 +496,38 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
                 rt = r.reference.time();
                 for (double x : r.reference.column(ch.name).values) ry.push_back(toDisplay(x, ch.unit));
             }
-            std::string title = cs.id + " [" + safeName(v.variant) + "]: " + ch.name;
-            for (const auto& s : v.scores)
-                if (s.channel == ch.name) {
-                    char b[128];
-                    std::snprintf(b, sizeof b, "  ISO 18571 R = %.3f (%s)", s.iso.total, s.iso.grade.c_str());
-                    title += b;
-                }
+            const std::string title = cs.id + " [" + safeName(v.variant) + "]: " + ch.name;
             PlotExtras extras;
+            for (const auto& sc : v.scores)
+                if (sc.channel == ch.name) {
+                    extras.score_label = fmt::format(
+                        "ISO/TS 18571 R {:.3f} ({}): Z {:.3f}, E_P {:.3f}, E_M {:.3f}, E_S {:.3f}; shift {:+.1f} ms",
+                        sc.iso.total, sc.iso.grade, sc.iso.corridor, sc.iso.phase, sc.iso.magnitude, sc.iso.slope,
+                        sc.iso.shift_s * 1e3);
+                    extras.interval_t0 = cs.scoring.t_start;
+                    extras.interval_t1 = std::min(cs.scoring.t_end, cs.sim.t_end);
+                }
+            if (withRef && !extras.score_label.empty()) {
+                // The corridors of the Z sub-score: reference +/- a0 and b0
+                // times its largest magnitude in the scoring interval.
+                const Iso18571Settings iso;
+                double peak = 0;
+                for (size_t k = 0; k < rt.size(); ++k)
+                    if (rt[k] >= extras.interval_t0 - 1e-12 && rt[k] <= extras.interval_t1 + 1e-12)
+                        peak = std::max(peak, std::abs(ry[k]));
+                for (const double w : {iso.b0, iso.a0}) {
+                    PlotBand b{fmt::format("ISO {} corridor (+/-{:g} % of peak |ref|)", w == iso.a0 ? "inner" : "outer",
+                                           100 * w),
+                               {}, {}, {}};
+                    for (size_t k = 0; k < rt.size(); ++k)
+                        if (rt[k] >= extras.interval_t0 - 1e-12 && rt[k] <= extras.interval_t1 + 1e-12) {
+                            b.t.push_back(rt[k]);
+                            b.lo.push_back(ry[k] - w * peak);
+                            b.hi.push_back(ry[k] + w * peak);
+                        }
+                    extras.iso_corridors.push_back(b);
+                }
+            }
             for (size_t k = 0; k < r.corridors.size(); ++k) {
                 const CsvTable& ct = r.corridors[k];
                 if (!ct.has(ch.name + "_lower") || !ct.has(ch.name + "_upper")) continue;
@@ -518,168 +599,6 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
     return files;
 }
 
-namespace {
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<') o += "&lt;";
-        else if (c == '>') o += "&gt;";
-        else if (c == '&') o += "&amp;";
-        else if (c == '"') o += "&quot;";
-        else o += c;
-    }
-    return o;
-}
-std::string fmt(double v, const char* f = "%.3g") {
-    if (!std::isfinite(v)) return "&ndash;";
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-std::string badge(const std::string& kind) {
-    return "<span class=\"prov prov-" + esc(kind) + "\">" + esc(kind) + "</span>";
-}
-}  // namespace
-
-namespace {
-// "mean (min-max), n" of a channel's per-run R.
-std::string runRange(const std::vector<RunChannelScore>& scores, const std::string& channel) {
-    double sum = 0, lo = HUGE_VAL, hi = -HUGE_VAL;
-    int n = 0;
-    for (const auto& s : scores)
-        if (s.channel == channel) sum += s.r, lo = std::min(lo, s.r), hi = std::max(hi, s.r), ++n;
-    if (!n) return "&ndash;";
-    return fmt(sum / n, "%.3f") + " <small>(" + fmt(lo, "%.2f") + "&ndash;" + fmt(hi, "%.2f") + ", " +
-           std::to_string(n) + " runs)</small>";
-}
-
-// The model beside the human ceiling (pipeline/run_scores.h), per channel.
-void writeCeilingTable(std::ostringstream& h, const CaseResult& c, const VariantResult& v) {
-    h << "<table><tr><th>channel</th><th>model vs mean: R</th><th>model vs each run: R</th>"
-         "<th>human ceiling: each run vs the mean of the others, R</th></tr>\n";
-    for (const auto& sc : v.scores)
-        h << "<tr><td>" << esc(sc.channel) << "</td><td>" << fmt(sc.iso.total, "%.3f") << "</td><td>"
-          << runRange(v.run_scores, sc.channel) << "</td><td>" << runRange(c.ceiling, sc.channel) << "</td></tr>\n";
-    h << "</table>\n";
-}
-}  // namespace
-
-void writeIndexHtml(const RunSummary& s, const std::string& dir) {
-    std::ostringstream h;
-    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>neckval validation report</title>\n"
-      << "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}"
-         "table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}"
-         "th{background:#f3f3f3}.pass{background:#e8f5e9}.fail{background:#ffebee}.excellent{background:#c8e6c9}"
-         ".good{background:#e8f5e9}.fair{background:#fff8e1}.poor{background:#ffebee}"
-         ".prov{font-size:0.75em;padding:1px 5px;border-radius:3px;background:#eee}"
-         ".prov-measured{background:#c8e6c9}.prov-published{background:#bbdefb}.prov-model_result{background:#ffe0b2}"
-         ".prov-calibrated{background:#fff9c4}.prov-reconstructed{background:#ffcdd2}.prov-assumed{background:#f8bbd0}"
-         "img.thumb{width:300px;border:1px solid #ddd;margin:2px}</style></head><body>\n";
-    h << "<h1>neckval validation report</h1>\n<p>" << s.cases.size() << " cases, wall time "
-      << fmt(s.wall_seconds, "%.1f") << " s on " << s.jobs << " thread(s). "
-      << "Scores: ISO/TS 18571 R (corridor Z, phase E<sub>P</sub>, magnitude E<sub>M</sub>, slope E<sub>S</sub>); "
-         "grade excellent &gt; 0.94, good &gt; 0.80, fair &gt; 0.58, else poor.</p>\n";
-    h << "<h2>At a glance</h2>\n<table><tr><th>case</th><th>variant</th><th>status</th><th>scores (R, grade)</th><th>requirements</th></tr>\n";
-    for (const CaseResult* c : s.cases)
-        for (const auto& v : c->variants) {
-            h << "<tr><td><a href=\"#" << esc(c->spec.id) << "\">" << esc(c->spec.id) << "</a></td><td>"
-              << esc(safeName(v.variant)) << "</td><td class=\"" << (v.ok ? "pass\">ok" : "fail\">FAILED") << "</td><td>";
-            for (const auto& sc : v.scores)
-                h << esc(sc.channel) << " <span class=\"" << esc(sc.iso.grade) << "\">" << fmt(sc.iso.total, "%.3f")
-                  << " " << esc(sc.iso.grade) << "</span> ";
-            if (!c->has_reference) h << "no reference time series, not scored: " << esc(c->spec.reference.label);
-            h << "</td><td";
-            if (!v.requirements.empty())
-                h << " class=\"" << (v.requirementsPassed() == static_cast<int>(v.requirements.size()) ? "pass" : "fail")
-                  << "\">" << v.requirementsPassed() << " / " << v.requirements.size() << " pass";
-            else
-                h << ">";
-            h << "</td></tr>\n";
-        }
-    h << "</table>\n";
-    for (const CaseResult* c : s.cases) {
-        const CaseSpec& cs = c->spec;
-        h << "<h2 id=\"" << esc(cs.id) << "\">" << esc(cs.title) << "</h2>\n<p>" << esc(cs.description) << "</p>\n"
-          << "<p>Source: <code>" << esc(cs.seed) << "</code>; model <code>" << esc(cs.model_file) << "</code>; "
-          << "<a href=\"" << esc(cs.id) << "/result.json\">result.json</a></p>\n<ul>"
-          << "<li>Input <code>" << esc(cs.input.file) << "</code> " << badge(cs.input.origin.kind) << " "
-          << esc(cs.input.origin.source) << "</li>"
-          << "<li>Reference: " << esc(cs.reference.label) << " " << badge(cs.reference.origin.kind) << " "
-          << esc(cs.reference.origin.source) << "</li>";
-        {
-            const fs::path dj = fs::path(dir) / cs.id / "diagnosis" / "diagnosis.json";
-            std::error_code dec;
-            if (fs::exists(dj, dec)) {
-                std::string verdict = "see the page";
-                try {
-                    std::ifstream in(dj);
-                    verdict = json::parse(in).at("verdict").at("text").get<std::string>();
-                } catch (const std::exception&) {
-                }
-                h << "<li>Diagnosis: <a href=\"" << esc(cs.id) << "/diagnosis/diagnosis.html\">" << esc(verdict) << "</a></li>";
-            }
-        }
-        h << "</ul>\n";
-        for (const auto& v : c->variants) {
-            h << "<h3>" << esc(cs.id) << " &middot; " << esc(safeName(v.variant)) << "</h3><p>" << esc(v.description) << "</p>\n";
-            if (!v.ok) {
-                h << "<p class=\"fail\">Simulation failed: " << esc(v.failure) << "</p>\n";
-                continue;
-            }
-            if (!v.scores.empty()) {
-                h << "<table><tr><th>channel</th><th>R</th><th>grade</th><th>Z</th><th>E<sub>P</sub></th><th>E<sub>M</sub></th>"
-                     "<th>E<sub>S</sub></th><th>shift [ms]</th><th>S&amp;G M</th><th>S&amp;G P</th><th>peak sim</th><th>peak ref</th><th>NRMS</th>"
-                     "<th>inside corridor</th></tr>\n";
-                for (const auto& sc : v.scores) {
-                    h << "<tr><td>" << esc(sc.channel) << "</td><td>" << fmt(sc.iso.total, "%.3f") << "</td><td class=\""
-                      << esc(sc.iso.grade) << "\">" << esc(sc.iso.grade) << "</td><td>" << fmt(sc.iso.corridor, "%.3f")
-                      << "</td><td>" << fmt(sc.iso.phase, "%.3f") << "</td><td>" << fmt(sc.iso.magnitude, "%.3f") << "</td><td>"
-                      << fmt(sc.iso.slope, "%.3f") << "</td><td>" << fmt(sc.iso.shift_s * 1e3, "%.1f") << "</td><td>"
-                      << fmt(sc.sprague_geers.M, "%.3f") << "</td><td>" << fmt(sc.sprague_geers.P, "%.3f") << "</td><td>"
-                      << fmt(toDisplay(sc.sim_peak.value, sc.unit)) << " " << esc(sc.unit) << " @ " << fmt(sc.sim_peak.time * 1e3, "%.1f")
-                      << " ms</td><td>" << fmt(toDisplay(sc.ref_peak.value, sc.unit)) << " " << esc(sc.unit) << " @ "
-                      << fmt(sc.ref_peak.time * 1e3, "%.1f") << " ms</td><td>" << fmt(sc.normalised_rms, "%.3f") << "</td><td>";
-                    for (const auto& cr : sc.corridors)
-                        h << fmt(100 * cr.fraction_inside, "%.0f") << " % <small>(" << esc(cr.method) << ")</small><br>";
-                    h << "</td></tr>\n";
-                }
-                h << "</table>\n";
-                if (!c->ceiling.empty()) writeCeilingTable(h, *c, v);
-            }
-            if (!v.requirements.empty()) {
-                h << "<table><tr><th>requirement</th><th>value</th><th>limit</th><th>verdict</th><th>source</th></tr>\n";
-                for (const auto& q : v.requirements)
-                    h << "<tr><td>" << esc(q.text) << "</td><td>" << fmt(q.value) << " " << esc(q.value_unit) << "<br><small>"
-                      << esc(q.detail) << "</small></td><td>"
-                      << (std::isfinite(q.lo) ? fmt(q.lo) + " .. " : "&le; ") << fmt(q.hi) << " " << esc(q.value_unit)
-                      << "</td><td class=\"" << (q.pass ? "pass\">pass" : "fail\">FAIL") << "</td><td>" << badge(q.origin.kind) << " "
-                      << esc(q.origin.source) << "</td></tr>\n";
-                h << "</table>\n";
-            }
-            h << "<p>";
-            for (const auto& ch : cs.channels) {
-                const std::string p = cs.id + "/" + safeName(v.variant) + "/" + ch.name;
-                h << "<a href=\"" << esc(p) << ".svg\"><img class=\"thumb\" src=\"" << esc(p) << ".png\" alt=\"" << esc(ch.name) << "\"></a>";
-            }
-            for (const auto& xp : cs.xy_plots) {
-                const std::string p = cs.id + "/" + safeName(v.variant) + "/" + xyPlotBase(xp);
-                h << "<a href=\"" << esc(p) << ".svg\"><img class=\"thumb\" src=\"" << esc(p) << ".png\" alt=\"" << esc(xp.name) << "\"></a>";
-            }
-            h << "<br><small>series: <a href=\"" << esc(cs.id + "/" + safeName(v.variant)) << "/series.csv\">series.csv</a></small></p>\n";
-        }
-        if (c->variants.size() > 1) {
-            h << "<h3>" << esc(cs.id) << " &middot; all variants</h3><p>";
-            for (const auto& ch : cs.channels) {
-                const std::string p = cs.id + "/all-variants/" + ch.name;
-                h << "<a href=\"" << esc(p) << ".svg\"><img class=\"thumb\" src=\"" << esc(p) << ".png\" alt=\"" << esc(ch.name) << "\"></a>";
-            }
-            h << "</p>\n";
-        }
-    }
-    h << "</body></html>\n";
-    writeFileAtomic((fs::path(dir) / "index.html").string(), h.str());
-}
-
 void writeReport(const std::vector<CaseResult>& results, const std::string& dir, RunSummary summary,
                  const std::function<void(const std::string&)>& progress) {
     const fs::path target = reportDirPath(dir);
@@ -721,6 +640,7 @@ void writeReport(const std::vector<CaseResult>& results, const std::string& dir,
             if (summary.per_case) summary.per_case(r, (staging / r.spec.id).string());
             summary.cases.push_back(&r);
         }
+        for (const auto& r : results) writeCasePages(r, summary, staging.string());
         writeIndexHtml(summary, staging.string());
         throwIfInterrupted();
         const SwapLock swap(target.string());

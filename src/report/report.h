@@ -1,8 +1,9 @@
-// Reports: result.json per case, gnuplot plots (PNG and SVG) per channel,
+// Reports: result.json per case, gnuplot plots (PNG, with the script that redraws it) per channel,
 // the simulated series as CSV beside them, and one index.html.
 // Everything is written under a temporary name and renamed when complete.
 #pragma once
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,20 @@ struct Overlay {
 struct PlotBand { std::string label; std::vector<double> t, lo, hi; };
 struct PlotLine { std::string label; std::vector<double> t, y; };
 struct PlotExtras {
-    std::vector<PlotBand> bands;
+    std::vector<PlotBand> bands;  // corridors: drawn widest first, so each shows
     std::vector<PlotLine> thin;
     std::string thin_label = "measured runs";
+    // What the score saw: the scoring interval (s; outside it is greyed),
+    // the ISO/TS 18571 inner and outer corridors around the reference that
+    // its corridor sub-score Z uses, and the score itself as a line of text.
+    double interval_t0 = 0, interval_t1 = 0;  // none when equal
+    std::vector<PlotBand> iso_corridors;       // outer, then inner
+    std::string score_label;
 };
+
+// The pictures' size in pixels; pages show them at this size (no scaling,
+// so a 10 pt font stays readable).
+inline constexpr int kPlotWidth = 700, kPlotHeight = 480;
 
 // While a PlotBatch is open, plotChannel/plotXY on this thread only write
 // their .dat and .gp; draw() runs them all in one gnuplot process (its start
@@ -49,7 +60,7 @@ private:
 
 // One plot of time [ms] against one quantity: curves (display units on the
 // grid t_s), an optional dashed reference on its own grid, overlays.
-// Writes dir/base.png and dir/base.svg (and the .dat and .gp beside them).
+// Writes dir/base.png (and the .dat and the .gp that redraws it beside them).
 void plotChannel(const std::string& dir, const std::string& base, const std::string& title,
                  const std::string& ylabel, const std::vector<double>& t_s,
                  const std::vector<std::pair<std::string, std::vector<double>>>& curves,
@@ -73,8 +84,19 @@ struct CaseReportFiles {
 };
 CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int jobs = 1);
 
+// A case folder that could not be loaded: shown as FAILED in the index
+// while the rest of the run completes.
+struct FailedCase {
+    std::string dir, error;
+};
+
 struct RunSummary {
     std::vector<const CaseResult*> cases;
+    std::vector<FailedCase> failed_cases;
+    // Regression status per case id (the baseline check of cases/<id>/
+    // expected.json against this run): "pass", "FAIL (...)", "no baseline",
+    // "not checked (...)". Cases absent here show "not checked".
+    std::map<std::string, std::string> regression;
     double wall_seconds = 0;
     int jobs = 1;
     // Optional extra content per case (e.g. its diagnosis), written into
@@ -82,7 +104,12 @@ struct RunSummary {
     // DIR/<case>/diagnosis/diagnosis.html when it exists.
     std::function<void(const CaseResult&, const std::string& case_dir)> per_case;
 };
+// DIR/index.html: the verdict table first (one row a variant), then the
+// contents; DIR/<case>/index.html: one page per case (definitions, model
+// parameters with their origins, variants as sections with anchors);
+// DIR/<case>/<variant>/<channel>.html: one page per plot with its numbers.
 void writeIndexHtml(const RunSummary& s, const std::string& dir);
+void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string& dir);
 
 // The whole report (every case and the index) built in DIR.partial.<pid>
 // and then swapped in for DIR, so an interrupted run never leaves a half

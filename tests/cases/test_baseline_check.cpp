@@ -367,7 +367,7 @@ TEST(BaselineCli, AFailingCheckLeavesItsSeriesAndAPlotPerFailingChannel) {
     EXPECT_NE(fails[0].find("largest deviation -1 N m at"), std::string::npos) << fails[0];
     EXPECT_NE(fails[0].find("(tol "), std::string::npos) << fails[0];
     const fs::path dir = tree.root() / "out" / kCase / "baseline";
-    for (const char* f : {"actual_series.csv", "sim2.hn_moment.png", "sim2.hn_moment.svg", "sim2.hn_moment_deviation.png"})
+    for (const char* f : {"actual_series.csv", "sim2.hn_moment.png", "sim2.hn_moment.gp", "sim2.hn_moment_deviation.png"})
         EXPECT_TRUE(fs::exists(dir / f)) << f;
     EXPECT_TRUE(fs::exists(tree.root() / "out" / kCase / "sim2" / "series.csv"));  // the report beside the reference
     // The new series differs from the planted one only in the bump's rows.

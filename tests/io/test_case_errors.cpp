@@ -203,3 +203,28 @@ TEST_F(CaseErrors, MissingModelFile) {
     const auto m = loadError();
     EXPECT_HAS(m, "nonexistent.toml: file not found");
 }
+
+// A requirement must say what its pass means (docs/case-format.md,
+// "Requirement roles"): a missing or unknown role is refused at its line.
+TEST_F(CaseErrors, RequirementWithoutOrWithAnUnknownRole) {
+    const std::string req = "\n[[requirement]]\nid = \"peak\"\nkind = \"peak_at_most\"\nchannel = \"hn_moment\"\n"
+                            "hi = { value = 200, unit = \"N m\" }\ntext = \"t\"\n"
+                            "provenance = { kind = \"assumed\", source = \"a test\" }\n";
+    std::ofstream(casePath_, std::ios::app) << req;
+    const int line = lineOfText(casePath_, "[[requirement]]");
+    auto m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "requirement[0].role: missing");
+    std::ofstream(casePath_, std::ios::app) << "";
+    edit(casePath_, "text = \"t\"\n", "text = \"t\"\nrole = \"prediction\"\n");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].role: 'prediction'; expected gating");
+    edit(casePath_, "role = \"prediction\"\n", "role = \"calibration\"\n");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].role_reason: missing");
+}
+
+TEST_F(CaseErrors, SelfVariantThatIsNoVariant) {
+    const int line = edit(casePath_, "self_variant = \"sim2\"", "self_variant = \"sim9\"");
+    const auto m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "reference.self_variant: 'sim9' is not a variant of this case");
+}

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 using namespace neckval_test;
 
 namespace {
@@ -53,6 +55,9 @@ int checkEveryPage(Browser& b, const fs::path& dir, const std::string& tag) {
         b.navigate("file://" + fs::absolute(e.path()).string());
         for (const auto& p : b.problems()) ADD_FAILURE() << rel << ": " << p;
         for (const auto& p : findBrokenAssets(b, e.path())) ADD_FAILURE() << rel << ": " << p;
+        // Screenshots of the index, the case pages and the diagnosis page
+        // (a plot page is its picture, already a PNG on disk).
+        if (std::count(rel.begin(), rel.end(), '/') > 1) continue;
         std::string shot = tag + "_" + rel;
         for (auto& c : shot)
             if (c == '/') c = '_';
@@ -89,6 +94,17 @@ TEST(BrowserReport, DiagnosisPageLoadsClean) {
     fs::create_directories(kShots);
     Browser b(out / ".profile");
     EXPECT_GE(checkEveryPage(b, out, "diagnosis"), 1);
+    // The page's numbers, read back as rendered, against diagnosis.json (a
+    // formatting bug once printed "BIC weight 40.88" for 0.88).
+    const auto j = nlohmann::json::parse(readText(out / "diagnosis.json"));
+    b.navigate("file://" + (out / "diagnosis.html").string());
+    const std::string text = b.evaluate("document.body.innerText").get<std::string>();
+    const double weight = j.at("verdict").at("confidence").get<double>();
+    char want[64];
+    std::snprintf(want, sizeof want, "BIC weight %.2f;", weight);
+    EXPECT_NE(text.find(want), std::string::npos) << "page does not say '" << want << "':\n" << text.substr(0, 600);
+    std::snprintf(want, sizeof want, "%d simulations, ", j.at("evaluations").get<int>());
+    EXPECT_NE(text.find(want), std::string::npos) << "page does not say '" << want << "':\n" << text.substr(0, 600);
     fs::remove_all(out);
 }
 
