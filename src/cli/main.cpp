@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
     neckval::addFilterVerb(app);
     neckval::addCriteriaVerb(app);
     neckval::addSweepVerb(app);
+    neckval::addCalibrateVerb(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

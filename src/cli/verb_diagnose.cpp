@@ -207,9 +207,12 @@ void addDiagnoseVerbs(CLI::App& app) {
         cmd->add_option("--windows", *windows, "sliding windows for re-estimation (0: skip)")->check(CLI::Range(0, 20));
         cmd->add_flag("--quick", *quick, "fewer evaluations per fit");
         cmd->add_option("--jobs,-j", *jobs, "worker threads")->check(CLI::Range(1, 256));
+        auto params = std::make_shared<std::string>();
+        cmd->add_option("--params", *params, "apply a parameter-set file (neckval calibrate) to the variant first");
         cmd->callback([=] {
-            const CaseSpec cs = loadCase(*caseDir);
-            const std::string v = variant->empty() ? cs.default_variant : *variant;
+            CaseSpec cs = loadCase(*caseDir);
+            const std::string v =
+                applyParamsOption(cs, *params, variant->empty() ? std::vector<std::string>{} : std::vector<std::string>{*variant});
             std::string path = *refFile;
             if (path.empty()) {
                 if (cs.reference.file.empty())

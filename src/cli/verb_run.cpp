@@ -55,6 +55,8 @@ void addRunVerb(CLI::App& app) {
     cmd->add_flag("--diagnose", *withDiagnosis,
                   "also diagnose (quick) each case that has a reference time series, linked from the index "
                   "(minutes for the 3-D NBDL model)");
+    auto params = std::make_shared<std::string>();
+    cmd->add_option("--params", *params, "apply a parameter-set file (neckval calibrate) to every variant run");
     cmd->callback([=] {
         if (*all == !dirs->empty())
             throw std::invalid_argument("run: give --all or one or more CASE_DIRs (not both)");
@@ -73,6 +75,11 @@ void addRunVerb(CLI::App& app) {
             if (!variant->empty()) {
                 r.spec.variant(*variant);  // throws with the list if unknown
                 r.variants = {*variant};
+            }
+            if (!params->empty()) {
+                const auto names = r.variants.empty() ? listVariants(r.spec) : r.variants;
+                const std::string v = applyParamsOption(r.spec, *params, names[0].empty() ? std::vector<std::string>{} : names);
+                if (names[0].empty()) r.variants = {v};  // a case without variants runs the one made for the set
             }
             reqs.push_back(std::move(r));
         }

@@ -25,9 +25,11 @@ void addSimulateVerb(CLI::App& app) {
     cmd->add_option("--variant", *variant, "variant name (default: the case's default_variant)");
     cmd->add_option("--set", *sets, "override a model parameter: PARAM=VALUE [UNIT] (SI if no unit)");
     cmd->add_option("--out", *out, "output CSV file")->required();
+    auto params = std::make_shared<std::string>();
+    cmd->add_option("--params", *params, "apply a parameter-set file (neckval calibrate) to the variant");
     cmd->callback([=] {
-        const CaseSpec cs = loadCase(*caseDir);
-        const std::string v = variant->empty() ? cs.default_variant : *variant;
+        CaseSpec cs = loadCase(*caseDir);
+        const std::string v = applyParamsOption(cs, *params, variant->empty() ? std::vector<std::string>{} : std::vector<std::string>{*variant});
         const ModelSpec m = applySets(cs.modelFor(v), *sets);
         SimbodyModel model(m, loadDrive(cs));
         SimulationStats st;
@@ -37,7 +39,8 @@ void addSimulateVerb(CLI::App& app) {
         for (const auto& c : s.channels) cols.push_back({c.name, c.unit, &c.values});
         writeCsvAtomic(*out, {"neckval simulate " + cs.id + " variant " + (v.empty() ? "(none)" : v),
                               "model " + m.id + "; integrator " + cs.sim.integrator + ", accuracy " +
-                                  std::to_string(cs.sim.accuracy)},
+                                  std::to_string(cs.sim.accuracy) +
+                                  (params->empty() ? "" : "; parameter set " + *params)},
                        cols);
         std::cerr << "simulated " << cs.id << " [" << v << "]: " << s.t.size() << " samples, "
                   << st.steps << " steps, " << st.evaluations << " evaluations, "

@@ -16,8 +16,13 @@ void addCompareVerb(CLI::App& app);
 void addFilterVerb(CLI::App& app);
 void addCriteriaVerb(CLI::App& app);
 void addSweepVerb(CLI::App& app);
-struct DiagnosisResult;
+void addCalibrateVerb(CLI::App& app);
 struct CaseSpec;
+// --params FILE: the parameter set applied to these variants of `cs` (none
+// named: the default); returns the (last) variant it went to. No file: the
+// first variant named, or the default.
+std::string applyParamsOption(CaseSpec& cs, const std::string& file, const std::vector<std::string>& variants);
+struct DiagnosisResult;
 // The diagnosis page (diagnosis.html and its plots) in `dir`.
 void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nlohmann::json& j,
                         const std::vector<double>& ref_t,

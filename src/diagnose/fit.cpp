@@ -151,7 +151,7 @@ namespace {
 
 class CmaSystem : public SimTK::OptimizerSystem {
 public:
-    CmaSystem(const FitProblem& p, int n) : SimTK::OptimizerSystem(n), p_(p) {
+    CmaSystem(const FitObjective& p, int n) : SimTK::OptimizerSystem(n), p_(p) {
         SimTK::Vector lo(n, 0.0), hi(n, 1.0);
         setParameterLimits(lo, hi);
     }
@@ -163,11 +163,11 @@ public:
     }
 
 private:
-    const FitProblem& p_;
+    const FitObjective& p_;
 };
 
 struct NloptData {
-    const FitProblem* p = nullptr;
+    const FitObjective* p = nullptr;
     double best = 1e300;
     std::vector<double> bestU;
 };
@@ -184,7 +184,7 @@ double nloptObjective(const std::vector<double>& u, std::vector<double>&, void* 
 
 }  // namespace
 
-FitResult fit(const FitProblem& p, const FitOptions& o) {
+FitResult fit(const FitObjective& p, const FitOptions& o) {
     const size_t n = p.trial().size();
     FitResult r;
     for (const auto& f : p.trial().free) { r.names.push_back(f.name); r.units.push_back(f.unit); }
@@ -260,11 +260,8 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
     // Standard errors: Gauss-Newton covariance of the unit coordinates from
     // a central-difference Jacobian of the normalised residuals, mapped to
     // the parameters' units.
-    const auto& tg = p.target();
-    const size_t N = tg.t.size() * tg.channels.size();
-    double nUsed = 0;  // samples that count (window weights)
-    for (size_t k = 0; k < tg.t.size(); ++k) nUsed += tg.sample_weight.empty() ? 1.0 : tg.sample_weight[k];
-    nUsed *= static_cast<double>(tg.channels.size());
+    const double nUsed = p.samplesUsed();
+    const size_t N = r.best.ok ? p.residualRows(r.best).size() : 0;
     Eigen::MatrixXd J(N, n);
     std::vector<double> dxdu(n);
     bool jacOk = r.best.ok;
@@ -276,11 +273,9 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
         const Evaluation ep = p.evaluate(p.fromUnit(up)), em = p.evaluate(p.fromUnit(um));
         if (!ep.ok || !em.ok) { jacOk = false; break; }
         const double du = up[i] - um[i];
-        for (size_t c = 0, row = 0; c < tg.channels.size(); ++c)
-            for (size_t k = 0; k < tg.t.size(); ++k, ++row)
-                J(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(i)) =
-                    (tg.sample_weight.empty() ? 1.0 : std::sqrt(tg.sample_weight[k])) *
-                    (ep.sim[c][k] - em.sim[c][k]) / tg.scale[c] / du;
+        const std::vector<double> rp = p.residualRows(ep), rm = p.residualRows(em);
+        for (size_t row = 0; row < N; ++row)
+            J(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(i)) = (rp[row] - rm[row]) / du;
         dxdu[i] = (p.fromUnit(up)[i] - p.fromUnit(um)[i]) / du;
     }
     r.se.assign(n, NAN);
@@ -303,6 +298,22 @@ FitResult fit(const FitProblem& p, const FitOptions& o) {
     r.integrator_evaluations = p.integratorEvaluations();
     r.simulated_seconds = p.simulatedSeconds();
     return r;
+}
+
+std::vector<double> FitProblem::residualRows(const Evaluation& e) const {
+    std::vector<double> rows;
+    rows.reserve(target_.t.size() * target_.channels.size());
+    for (size_t c = 0; c < target_.channels.size(); ++c)
+        for (size_t k = 0; k < target_.t.size(); ++k)
+            rows.push_back((target_.sample_weight.empty() ? 1.0 : std::sqrt(target_.sample_weight[k])) *
+                           (e.sim[c][k] - target_.ref[c][k]) / target_.scale[c]);
+    return rows;
+}
+
+double FitProblem::samplesUsed() const {
+    double n = 0;
+    for (size_t k = 0; k < target_.t.size(); ++k) n += target_.sample_weight.empty() ? 1.0 : target_.sample_weight[k];
+    return n * static_cast<double>(target_.channels.size());
 }
 
 Series FitProblem::simulateFull(const std::vector<double>& x) const {

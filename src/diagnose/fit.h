@@ -54,23 +54,43 @@ struct Evaluation {
     std::vector<double> rss;               // per channel, normalised by s_c^2
 };
 
-class FitProblem {
+// What fit() minimises: the trial's parameters, searched in [0, 1] each,
+// an objective, and the residual rows behind it, sqrt(w_k) (sim - ref) / s_c
+// (their squares sum to the evaluation's rss), for the standard errors.
+// FitProblem is one case; diagnose/calibration.h sums several.
+class FitObjective {
+public:
+    virtual ~FitObjective() = default;
+    virtual const TrialSpec& trial() const = 0;
+    // x in the parameters' own units (free: factor or SI value; effect: EffectParam unit).
+    virtual Evaluation evaluate(const std::vector<double>& x) const = 0;
+    virtual std::vector<double> toUnit(const std::vector<double>& x) const = 0;
+    virtual std::vector<double> fromUnit(const std::vector<double>& u) const = 0;
+    virtual std::vector<double> residualRows(const Evaluation& e) const = 0;
+    virtual double samplesUsed() const = 0;  // rows that count (window weights summed)
+    virtual int evaluations() const = 0;     // simulations run
+    virtual long integratorEvaluations() const = 0;
+    virtual double simulatedSeconds() const = 0;
+};
+
+class FitProblem : public FitObjective {
 public:
     FitProblem(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, TrialSpec trial);
-    // x in the parameters' own units (free: factor or SI value; effect: EffectParam unit).
-    Evaluation evaluate(const std::vector<double>& x) const;
-    std::vector<double> toUnit(const std::vector<double>& x) const;
-    std::vector<double> fromUnit(const std::vector<double>& u) const;
+    Evaluation evaluate(const std::vector<double>& x) const override;
+    std::vector<double> toUnit(const std::vector<double>& x) const override;
+    std::vector<double> fromUnit(const std::vector<double>& u) const override;
+    std::vector<double> residualRows(const Evaluation& e) const override;
+    double samplesUsed() const override;
     EffectedModel makeModel(const std::vector<double>& x) const;
     // The trial's simulation on the case's own settings and full grid, all
     // channels, the effect's time shift applied. Throws on failure.
     Series simulateFull(const std::vector<double>& x) const;
-    const TrialSpec& trial() const { return trial_; }
+    const TrialSpec& trial() const override { return trial_; }
     const FitTarget& target() const { return target_; }
     const CaseSpec& caseSpec() const { return cs_; }
-    int evaluations() const { return evals_; }  // simulations run (evaluate and simulateFull)
-    long integratorEvaluations() const { return integrator_evals_; }
-    double simulatedSeconds() const { return simulated_s_; }
+    int evaluations() const override { return evals_; }  // simulations run (evaluate and simulateFull)
+    long integratorEvaluations() const override { return integrator_evals_; }
+    double simulatedSeconds() const override { return simulated_s_; }
 
 private:
     const CaseSpec& cs_;
@@ -101,6 +121,6 @@ struct FitOptions {
     double n_eff_ratio = 1;   // N_eff / N for the standard errors
     double initial_step = 0.1;  // BOBYQA's first step, unit coordinates
 };
-FitResult fit(const FitProblem& p, const FitOptions& o);
+FitResult fit(const FitObjective& p, const FitOptions& o);
 
 }  // namespace neckval

@@ -10,6 +10,7 @@
 
 #include "io/csv.h"
 #include "io/param_range.h"
+#include "io/param_set.h"
 #include "io/units.h"
 #include "model/force_laws.h"
 #include "model/spatial_laws.h"
@@ -786,12 +787,13 @@ CaseSpec loadCase(const std::string& case_dir) {
         const Tbl vt = top.sub("variant");
         for (const auto& name : vt.keys()) {
             const Tbl v = vt.sub(name);
-            v.allowOnly({"description", "set", "law", "lock", "unlock"});
+            v.allowOnly({"description", "set", "law", "lock", "unlock", "params"});
             VariantSpec vs;
             vs.name = name;
             vs.description = v.str("description");
             vs.lock = v.strings("lock");
             vs.unlock = v.strings("unlock");
+            vs.params_file = v.str("params", false);
             for (const auto* list : {&vs.lock, &vs.unlock})
                 for (const auto& jc : *list) {
                     const auto dot = jc.rfind('.');
@@ -846,6 +848,17 @@ CaseSpec loadCase(const std::string& case_dir) {
             if (!found) top.arrayOfTables("requirement", false)[i].fail("variants", "'" + vn + "' is not a variant of this case");
         }
     if (top.has("diagnosis")) readDiagnosis(top.sub("diagnosis"), cs);
+    // A variant's parameter-set file, checked against the model and the
+    // declared free parameters (io/param_set.h).
+    for (const auto& vs : std::vector<VariantSpec>(cs.variants)) {
+        if (vs.params_file.empty()) continue;
+        const std::string file = (fs::path(cs.dir) / vs.params_file).lexically_normal().string();
+        std::error_code ec;
+        if (!fs::is_regular_file(file, ec))
+            top.sub("variant").sub(vs.name).fail("params", "'" + vs.params_file + "': " + file +
+                                                               " not found; expected a parameter-set file (docs/case-format.md)");
+        applyParamSet(cs, vs.name, readParamSet(file));
+    }
     cs.default_variant = c.str("default_variant", false);
     if (!cs.default_variant.empty()) {
         try {

@@ -174,11 +174,20 @@ struct ReferenceSpec {
     std::vector<CorridorFileSpec> corridors;   // scored: fraction of time inside
 };
 
+// A parameter-set file applied to a variant (io/param_set.h): what the
+// report says about the result's parameters.
+struct AppliedParamSet {
+    std::string file, name, fitted_on, code_version, created;
+    std::vector<std::string> values;  // "joint_stiffness_scale = 1.23 +/- 0.02 (1)"
+};
+
 struct VariantSpec {
     std::string name, description;
     std::map<std::string, Param> set;  // replaces the model's parameter of that name
     // "<joint>.rotation" / "<joint>.translation": coordinates to lock or free.
     std::vector<std::string> lock, unlock;
+    std::string params_file;                      // `params = "..."`, relative to the case folder
+    std::optional<AppliedParamSet> param_set;     // its values are in `set`
 };
 
 struct SimulationSettings {

@@ -302,6 +302,13 @@ json runScoresJson(const CaseSpec& cs, const std::vector<RunChannelScore>& score
     return out;
 }
 
+// The parameter set a variant applies (io/param_set.h), or null.
+const AppliedParamSet* findParamSet(const CaseSpec& cs, const std::string& variant) {
+    for (const auto& v : cs.variants)
+        if (v.name == variant && v.param_set) return &*v.param_set;
+    return nullptr;
+}
+
 }  // namespace
 
 json makeResultJson(const CaseResult& r) {
@@ -335,6 +342,9 @@ json makeResultJson(const CaseResult& r) {
         json jv;
         jv["name"] = v.variant;
         jv["description"] = v.description;
+        if (const AppliedParamSet* ps = findParamSet(cs, v.variant))
+            jv["parameter_set"] = {{"file", ps->file}, {"name", ps->name}, {"fitted_on", ps->fitted_on},
+                                   {"values", ps->values}, {"code_version", ps->code_version}, {"created", ps->created}};
         jv["ok"] = v.ok;
         if (!v.ok) jv["failure"] = v.failure;
         jv["steps"] = v.stats.steps;
@@ -622,6 +632,12 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
         h << "</ul>\n";
         for (const auto& v : c->variants) {
             h << "<h3>" << esc(cs.id) << " &middot; " << esc(safeName(v.variant)) << "</h3><p>" << esc(v.description) << "</p>\n";
+            if (const AppliedParamSet* ps = findParamSet(cs, v.variant)) {
+                std::string vals;
+                for (const auto& x : ps->values) vals += (vals.empty() ? "" : ", ") + x;
+                h << "<p>Parameter set <code>" << esc(ps->file) << "</code> (" << esc(vals) << "), fitted on "
+                  << esc(ps->fitted_on) << "; " << esc(ps->code_version) << ", " << esc(ps->created) << ".</p>\n";
+            }
             if (!v.ok) {
                 h << "<p class=\"fail\">Simulation failed: " << esc(v.failure) << "</p>\n";
                 continue;
