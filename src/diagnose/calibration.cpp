@@ -301,22 +301,7 @@ ParamSet calibrateCases(const std::vector<CalibrationCase>& cases, const Calibra
         const double N = static_cast<double>(p.target.t.size());
         ps.cases.push_back({p.cs.id, p.cs.dir, p.variant, p.reference, p.runs, p.held_out, before / N, after / N});
     }
-    for (size_t i = 0; i < freeParams.size(); ++i) {
-        const FreeParamSpec& f = freeParams[i];
-        ParamSetFree pf;
-        pf.name = f.name;
-        pf.mode = f.mode;
-        pf.unit = f.mode == "scale" ? "1" : f.si_unit;
-        pf.value = r.x[i];
-        pf.se = std::isfinite(r.se[i]) ? r.se[i] : -1;
-        pf.lo = f.lo;
-        pf.hi = f.hi;
-        for (const auto& name : f.params) {
-            const Param& q = p0.nominal.params.at(name);
-            pf.sets.push_back({name, q.si_unit, q.scalar(), f.mode == "scale" ? q.scalar() * r.x[i] : r.x[i], 0});
-        }
-        ps.free.push_back(pf);
-    }
+    for (size_t i = 0; i < freeParams.size(); ++i) ps.free.push_back(makeParamSetFree(freeParams[i], p0.nominal, r.x[i], r.se[i]));
     // Every run of every case, seed and calibrated, scored as `neckval run` scores.
     for (const auto& p : prep) {
         say("scoring " + p->cs.id + " (seed and calibrated, every run)");

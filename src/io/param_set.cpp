@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -105,9 +106,13 @@ std::string quote(const std::string& s) {
     return o + "\"";
 }
 
+// The shortest text that reads back as the same double.
 std::string number(double v) {
     char b[40];
-    std::snprintf(b, sizeof b, "%.17g", v);
+    for (int digits = 15; digits <= 17; ++digits) {
+        std::snprintf(b, sizeof b, "%.*g", digits, v);
+        if (std::strtod(b, nullptr) == v) break;
+    }
     std::string s = b;
     if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float, not an integer
     return s;
@@ -145,6 +150,24 @@ std::string ParamSet::fittedOn() const {
         }
     }
     return s;
+}
+
+ParamSetFree makeParamSetFree(const FreeParamSpec& f, const ModelSpec& nominal, double x, double se) {
+    ParamSetFree pf;
+    pf.name = f.name;
+    pf.mode = f.mode;
+    pf.unit = f.mode == "scale" ? "1" : f.si_unit;
+    pf.value = x;
+    pf.se = std::isfinite(se) ? se : -1;
+    pf.lo = f.lo;
+    pf.hi = f.hi;
+    for (const auto& name : f.params) {
+        const auto it = nominal.params.find(name);
+        if (it == nominal.params.end()) throw std::invalid_argument(f.name + ": model " + nominal.id + " has no parameter '" + name + "'");
+        const Param& q = it->second;
+        pf.sets.push_back({name, q.si_unit, q.scalar(), f.mode == "scale" ? q.scalar() * x : x, 0});
+    }
+    return pf;
 }
 
 ParamSet readParamSet(const std::string& path) {

@@ -62,6 +62,11 @@ struct ParamSet {
     std::string fittedOn() const;
 };
 
+// A free parameter's entry at value `x` (its own unit: a factor for mode
+// scale, SI for mode value) on `nominal`: the model parameters it sets, in
+// SI; `se` < 0 when not known.
+ParamSetFree makeParamSetFree(const FreeParamSpec& f, const ModelSpec& nominal, double x, double se);
+
 ParamSet readParamSet(const std::string& path);
 std::string formatParamSet(const ParamSet& ps);  // TOML text
 void writeParamSetAtomic(const ParamSet& ps, const std::string& path);

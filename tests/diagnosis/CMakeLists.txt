@@ -2,6 +2,7 @@
 neckval_add_test(test_hidden_effects test_hidden_effects.cpp LIBS neckval_diagnose)
 neckval_add_test(test_effects test_effects.cpp LIBS neckval_diagnose)
 neckval_add_test(test_stories test_stories.cpp LIBS neckval_diagnose)
+neckval_add_test(test_calibration test_calibration.cpp LIBS neckval_diagnose)
 # NBDL base_rotation hidden/absent: two 10-body diagnoses, minutes on a loaded
 # 2-core machine (see the file); label slow: `ctest -LE slow` leaves it out.
 neckval_add_test(test_hidden_base_rotation test_hidden_base_rotation.cpp LIBS neckval_diagnose

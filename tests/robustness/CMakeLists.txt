@@ -15,3 +15,6 @@ neckval_add_test(test_full_report test_full_report.cpp)
 # in build/browser/.
 neckval_add_test(test_browser_report test_browser_report.cpp LIBS nlohmann_json::nlohmann_json PROPERTIES TIMEOUT 900)
 add_dependencies(test_browser_report neckval)
+# --params and a variant's params key: result.json and the page name the set.
+neckval_add_test(test_param_set_cli test_param_set_cli.cpp LIBS neckval_io nlohmann_json::nlohmann_json)
+add_dependencies(test_param_set_cli neckval)

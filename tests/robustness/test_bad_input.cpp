@@ -13,7 +13,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <functional>
+
+#include "io/spec_io.h"
 
 using namespace neckval_test;
 
@@ -42,6 +45,25 @@ void pulseRows(const fs::path& c, const std::string& header, const std::string& 
 }
 
 const std::string kHdr = "time [s],pendulum_accel [g]";
+
+// A valid parameter set for BioSID (one free parameter on HN.kl1, its
+// nominal value read from the scratch model), with `from` replaced by `to`:
+// the entry is line 13, the free value line 8, its unit line 9, the model line 3.
+const std::string kParams = "models/test-params.toml";
+void writeParams(const fs::path& root, const std::string& from = "", const std::string& to = "") {
+    const double k = neckval::loadModel((root / "models/biosid-hnp.toml").string()).params.at("HN.kl1").scalar();
+    char nominal[40], value[40];
+    std::snprintf(nominal, sizeof nominal, "%.17g", k);
+    std::snprintf(value, sizeof value, "%.17g", 1.2 * k);
+    std::string s = std::string("[parameter_set]\nname = \"test\"\nmodel = \"biosid-hnp\"\n\n[[free]]\nname = \"stiffness_scale\"\n") +
+                    "mode = \"scale\"\nvalue = 1.2\nunit = \"1\"\nlo = 0.5\nhi = 2.0\nsets = [\n  { param = \"HN.kl1\", nominal = " +
+                    nominal + ", value = " + value + ", unit = \"N m/rad\" },\n]\n";
+    if (!from.empty()) {
+        const auto pos = s.find(from);
+        if (pos != std::string::npos) s.replace(pos, from.size(), to);
+    }
+    writeText(root / kParams, s);
+}
 
 std::vector<BadInput> table() {
     const auto C = [](const fs::path& c) { return c / "case.toml"; };
@@ -167,6 +189,38 @@ std::vector<BadInput> table() {
                        "time [s],hp_rotation [deg],hn_moment [N m]\n10,0,0\n10.1,1,1\n");
          },
          {kRef + ": time 10.000000 .. 10.100000 s does not overlap the scoring interval 0.000000 .. 0.200000 s"}},
+        // --- parameter-set files (--params, a variant's params key)
+        {"parameter set: file missing", "run", nullptr,
+         {"models/none.toml: file not found; expected a parameter-set file (TOML)"}, {"--params", "models/none.toml"}},
+        {"parameter set: unknown parameter", "run", [](auto r, auto) { writeParams(r, "\"HN.kl1\"", "\"HN.kl9\""); },
+         {kParams + ":13: free[0] (stiffness_scale).sets (HN.kl9): unknown parameter; expected a parameter of model biosid-hnp"},
+         {"--params", kParams}},
+        {"parameter set: wrong unit", "run", [](auto r, auto) { writeParams(r, "unit = \"N m/rad\"", "unit = \"kg\""); },
+         {kParams + ":13: free[0] (stiffness_scale).sets (HN.kl1).unit: unit 'kg' has dimension kg", "expected a unit of N m/rad"},
+         {"--params", kParams}},
+        {"parameter set: scale factor with a unit", "run", [](auto r, auto) { writeParams(r, "unit = \"1\"", "unit = \"N m\""); },
+         {kParams + ":9: free[0] (stiffness_scale).unit: unit 'N m'", "(a scale factor)"}, {"--params", kParams}},
+        {"parameter set: value outside its bounds", "run", [](auto r, auto) { writeParams(r, "value = 1.2\n", "value = 2.5\n"); },
+         {kParams + ":8: free[0] (stiffness_scale).value: 2.5 is outside its bounds; expected 0.5 <= value <= 2"},
+         {"--params", kParams}},
+        {"parameter set: made for another model", "run",
+         [](auto r, auto) { writeParams(r, "model = \"biosid-hnp\"", "model = \"dejager-10body\""); },
+         {kParams + ":3: parameter_set.model: 'dejager-10body': the set was made for another model; expected 'biosid-hnp'"},
+         {"--params", kParams}},
+        {"parameter set: fitted from other nominal values", "run",
+         [](auto r, auto) { writeParams(r, "nominal = 1", "nominal = 2"); },
+         {kParams + ":13: free[0] (stiffness_scale).sets (HN.kl1).nominal:", "but the model has",
+          "the set was made for another version of the model"},
+         {"--params", kParams}},
+        {"variant: params file missing", "run",
+         [&](auto, auto c) { edit(C(c), "[variant.sim2]\n", "[variant.sim2]\nparams = \"nofile.toml\"\n"); },
+         {kCase + ":106: variant.sim2.params: 'nofile.toml': cases/biosid-lateral-hnp/nofile.toml not found; expected a parameter-set file"}},
+        {"variant: params file made for another model", "run",
+         [&](auto r, auto c) {
+             writeParams(r, "model = \"biosid-hnp\"", "model = \"dejager-10body\"");
+             edit(C(c), "[variant.sim2]\n", "[variant.sim2]\nparams = \"../../models/test-params.toml\"\n");
+         },
+         {kParams + ":3: parameter_set.model: 'dejager-10body': the set was made for another model"}},
         // --- command line
         {"unknown verb", "none", nullptr, {"unknown verb 'frobnicate'; expected one of: run, simulate"}, {"frobnicate"}},
         {"unknown option", "run", nullptr, {"The following argument was not expected: --frobnicate"}, {"--frobnicate"}},
