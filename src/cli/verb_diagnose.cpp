@@ -49,6 +49,9 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
       << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
       << " simulations, " << std::snprintf(b, sizeof b, "%.1f", r.wall_seconds) << "";
     h << b << " s.</p>\n";
+    if (j.contains("parameter_set"))
+        h << "<p>Parameter set <code>" << esc(j["parameter_set"]["file"].get<std::string>()) << "</code>, fitted on "
+          << esc(j["parameter_set"]["fitted_on"].get<std::string>()) << ".</p>\n";
     h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (BIC weight " << std::snprintf(b, sizeof b, "%.2f", r.confidence);
     h << b << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
     h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
@@ -264,6 +267,10 @@ void addDiagnoseVerbs(CLI::App& app) {
             const DiagnosisResult r = diagnose(cs, v, ref.time(), chans, label, o);
             const std::string dir = out->empty() ? (fs::path("reports") / "diagnosis" / cs.id).string() : *out;
             nlohmann::json j = toJson(r, cs);
+            for (const auto& vs : cs.variants)
+                if (vs.name == v && vs.param_set)
+                    j["parameter_set"] = {{"file", vs.param_set->file}, {"fitted_on", vs.param_set->fitted_on},
+                                          {"values", vs.param_set->values}, {"code_version", vs.param_set->code_version}};
             // Held-out runs: ISO 18571 of the nominal and the chosen model on
             // runs the fit did not see.
             nlohmann::json ho = nlohmann::json::array();

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -81,27 +83,39 @@ TEST(ParamSet, WriteReadApplyGivesTheFitsModelParameters) {
     fs::remove_all(d);
 }
 
-TEST(Calibrate, RecoversAKnownStiffnessAndDampingScaleOnBiosid_SelfCheck) {
-    const fs::path root = scratch("known");
-    // case.toml names ../../models/: the same layout in the scratch tree
-    const fs::path caseDir = root / "cases" / "biosid";
+// A copy of the BioSID case under root/cases/<name> (case.toml names ../../models/).
+fs::path copyBiosid(const fs::path& root, const std::string& name) {
+    const fs::path caseDir = root / "cases" / name;
     fs::create_directories(root / "cases");
     fs::copy(kSrc + "/cases/biosid-lateral-hnp", caseDir, fs::copy_options::recursive);
-    fs::copy(kSrc + "/models", root / "models", fs::copy_options::recursive);
+    if (!fs::exists(root / "models")) fs::copy(kSrc + "/models", root / "models", fs::copy_options::recursive);
+    return caseDir;
+}
+
+// The case's compared channels simulated with every NP/HN law stiffness x
+// k and damping x c, set one by one (not through the code under test),
+// written to `file` (relative to the case).
+void writeTruth(const fs::path& caseDir, const std::string& file, double k, double c) {
     const CaseSpec cs = loadCase(caseDir.string());
-    // The truth: every NP/HN law stiffness x 1.25, damping x 0.8, set one by one.
     ModelSpec truth = cs.modelFor("sim2");
     for (const std::string j : {"NP", "HN"}) {
-        for (const std::string k : {"kl1", "kl2", "ku1", "ku2", "kh"})
-            truth.setParam(j + "." + k, truth.params.at(j + "." + k).scalar() * 1.25, {"assumed", "test truth"});
-        truth.setParam(j + ".c", truth.params.at(j + ".c").scalar() * 0.8, {"assumed", "test truth"});
+        for (const std::string p : {"kl1", "kl2", "ku1", "ku2", "kh"})
+            truth.setParam(j + "." + p, truth.params.at(j + "." + p).scalar() * k, {"assumed", "test truth"});
+        truth.setParam(j + ".c", truth.params.at(j + ".c").scalar() * c, {"assumed", "test truth"});
     }
     SimbodyModel model(truth, loadDrive(cs));
     const Series s = simulate(model, cs.sim, cs.channels, nullptr);
     std::vector<CsvOutColumn> cols{{"time", "s", &s.t}};
-    for (const auto& c : s.channels)
-        if (c.name == "hp_rotation" || c.name == "hn_moment") cols.push_back({c.name, c.unit, &c.values});
-    writeCsvAtomic((caseDir / cs.reference.file).string(), {"synthetic truth: stiffness x 1.25, damping x 0.8"}, cols);
+    for (const auto& ch : s.channels)
+        if (ch.name == "hp_rotation" || ch.name == "hn_moment") cols.push_back({ch.name, ch.unit, &ch.values});
+    fs::create_directories((caseDir / file).parent_path());
+    writeCsvAtomic((caseDir / file).string(), {"synthetic truth (test)"}, cols);
+}
+
+TEST(Calibrate, RecoversAKnownStiffnessAndDampingScaleOnBiosid_SelfCheck) {
+    const fs::path root = scratch("known");
+    const fs::path caseDir = copyBiosid(root, "biosid");
+    writeTruth(caseDir, "reference/sim2_standin.csv", 1.25, 0.8);
 
     CalibrationOptions o;
     o.name = "known";
@@ -110,6 +124,7 @@ TEST(Calibrate, RecoversAKnownStiffnessAndDampingScaleOnBiosid_SelfCheck) {
     o.polish_evals = 60;
     const ParamSet ps = calibrateCases({{caseDir.string(), "sim2", {}}}, o);
     ASSERT_EQ(ps.free.size(), 2u);
+    std::printf("one case: ");
     std::printf("recovered %s %.6f +/- %.2g (truth 1.25), %s %.6f +/- %.2g (truth 0.8); J %.3g -> %.3g, %d simulations\n",
                 ps.free[0].name.c_str(), ps.free[0].value, ps.free[0].se, ps.free[1].name.c_str(), ps.free[1].value,
                 ps.free[1].se, ps.objective_before, ps.objective_after, ps.simulations);
@@ -124,6 +139,70 @@ TEST(Calibrate, RecoversAKnownStiffnessAndDampingScaleOnBiosid_SelfCheck) {
     for (size_t c = 0; c < ps.scores[0].channels.size(); ++c) {
         EXPECT_LT(ps.scores[0].seed[c], 0.95) << ps.scores[0].channels[c];       // the seed misses the truth
         EXPECT_GT(ps.scores[0].calibrated[c], 0.99) << ps.scores[0].channels[c];  // the set finds it
+    }
+    fs::remove_all(root);
+}
+
+// Two cases fitted jointly, on a run subset: case "a" has runs A (truth
+// 1.25 / 0.8) and B (truth 1.6 / 1.2, held out), case "b" is driven by a
+// pulse 0.85 times as strong and has run A (the same truth). Fitting on
+// runs A recovers 1.25 / 0.8 (the mean with B would not); B is scored as
+// held out. SELF-CHECK, as above.
+TEST(Calibrate, JointFitOnARunSubsetOfTwoCases_SelfCheck) {
+    const fs::path root = scratch("joint");
+    const fs::path a = copyBiosid(root, "a"), b = copyBiosid(root, "b");
+    const CsvTable pulse = readCsv((b / "input/pulse.csv").string());
+    std::vector<double> weaker = pulse.column("pendulum_accel").values;
+    for (double& v : weaker) v *= 0.85;
+    writeCsvAtomic((b / "input/pulse.csv").string(), {"test: the BioSID pulse x 0.85"},
+                   {{"time", "s", &pulse.time()}, {"pendulum_accel", "m/s^2", &weaker}});
+    writeTruth(a, "reference/runs/A.csv", 1.25, 0.8);
+    writeTruth(a, "reference/runs/B.csv", 1.6, 1.2);
+    writeTruth(b, "reference/runs/A.csv", 1.25, 0.8);
+    writeTruth(b, "reference/sim2_standin.csv", 1.25, 0.8);
+    // then the runs declared (loadCase wants the files there)
+    for (const auto& c : {a, b}) {
+        std::string t;
+        {
+            std::ifstream in(c / "case.toml");
+            std::stringstream ss;
+            ss << in.rdbuf();
+            t = ss.str();
+        }
+        const std::string key = "label = \"sim2 model result";
+        ASSERT_NE(t.find(key), std::string::npos);
+        t.insert(t.find(key), "runs = \"reference/runs/*.csv\"\n");
+        std::ofstream(c / "case.toml") << t;
+    }
+
+    CalibrationOptions o;
+    o.name = "joint";
+    o.code_version = "test";
+    o.cma_iterations = 6;
+    o.polish_evals = 60;
+    o.jobs = 2;
+    const ParamSet ps = calibrateCases({{a.string(), "sim2", {"A"}}, {b.string(), "sim2", {"A"}}}, o);
+    std::printf("joint: %s %.6f, %s %.6f; J %.3g -> %.3g\n", ps.free[0].name.c_str(), ps.free[0].value,
+                ps.free[1].name.c_str(), ps.free[1].value, ps.objective_before, ps.objective_after);
+    EXPECT_NEAR(ps.free[0].value, 1.25, 0.001 * 1.25);  // the tolerance of the one-case test
+    EXPECT_NEAR(ps.free[1].value, 0.8, 0.001 * 0.8);
+    ASSERT_EQ(ps.cases.size(), 2u);
+    EXPECT_EQ(ps.cases[0].runs, std::vector<std::string>{"A"});
+    EXPECT_EQ(ps.cases[0].held_out, std::vector<std::string>{"B"});
+    EXPECT_EQ(ps.fittedOn(), "biosid-lateral-hnp runs A; biosid-lateral-hnp runs A");
+    EXPECT_NEAR(ps.objective_before, ps.cases[0].objective_before + ps.cases[1].objective_before,
+                1e-12 * ps.objective_before);  // J is the sum over the cases
+    ASSERT_EQ(ps.scores.size(), 3u);  // a: A, B; b: A
+    EXPECT_TRUE(ps.scores[0].fitted);
+    EXPECT_FALSE(ps.scores[1].fitted);
+    EXPECT_GT(ps.scores[0].calibrated[1], 0.99);  // hn_moment on a fitted run: the truth found
+    EXPECT_LT(ps.scores[1].calibrated[1], 0.99);  // the held-out run B had another truth
+    // Another model or other free parameters cannot be calibrated together.
+    try {
+        calibrateCases({{a.string(), "sim2", {"A"}}, {kSrc + "/cases/nbdl-frontal-15g", "", {}}}, o);
+        ADD_FAILURE() << "two models calibrated together";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("expected one model for a parameter set"), std::string::npos) << e.what();
     }
     fs::remove_all(root);
 }

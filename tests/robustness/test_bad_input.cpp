@@ -221,6 +221,12 @@ std::vector<BadInput> table() {
              edit(C(c), "[variant.sim2]\n", "[variant.sim2]\nparams = \"../../models/test-params.toml\"\n");
          },
          {kParams + ":3: parameter_set.model: 'dejager-10body': the set was made for another model"}},
+        {"calibrate: --runs names no run of the case", "none", nullptr,
+         {"calibrate: --runs names none of cases/biosid-lateral-hnp/case.toml's runs (it has none); expected at least one per case"},
+         {"calibrate", "cases/biosid-lateral-hnp", "--runs", "LX9999", "--out", "out/p.toml"}},
+        {"calibrate: --out in a missing folder", "none", nullptr,
+         {"nodir/p.toml: cannot write: folder 'nodir' does not exist; expected an existing, writable folder"},
+         {"calibrate", "cases/biosid-lateral-hnp", "--out", "nodir/p.toml"}},
         // --- command line
         {"unknown verb", "none", nullptr, {"unknown verb 'frobnicate'; expected one of: run, simulate"}, {"frobnicate"}},
         {"unknown option", "run", nullptr, {"The following argument was not expected: --frobnicate"}, {"--frobnicate"}},
