@@ -49,6 +49,9 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
       << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
       << fmt::format(" simulations, {:.1f} s.</p>\n", r.wall_seconds);
+    if (j.contains("parameter_set"))
+        h << "<p>Parameter set <code>" << esc(j["parameter_set"]["file"].get<std::string>()) << "</code>, fitted on "
+          << esc(j["parameter_set"]["fitted_on"].get<std::string>()) << ".</p>\n";
     // (snprintf's return value was streamed here once: "BIC weight 40.88".)
     h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << fmt::format(" (BIC weight {:.2f}", r.confidence)
       << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
@@ -208,9 +211,12 @@ void addDiagnoseVerbs(CLI::App& app) {
         cmd->add_option("--windows", *windows, "sliding windows for re-estimation (0: skip)")->check(CLI::Range(0, 20));
         cmd->add_flag("--quick", *quick, "fewer evaluations per fit");
         cmd->add_option("--jobs,-j", *jobs, "worker threads")->check(CLI::Range(1, 256));
+        auto params = std::make_shared<std::string>();
+        cmd->add_option("--params", *params, "apply a parameter-set file (neckval calibrate) to the variant first");
         cmd->callback([=] {
-            const CaseSpec cs = loadCase(*caseDir);
-            const std::string v = variant->empty() ? cs.default_variant : *variant;
+            CaseSpec cs = loadCase(*caseDir);
+            const std::string v =
+                applyParamsOption(cs, *params, variant->empty() ? std::vector<std::string>{} : std::vector<std::string>{*variant});
             std::string path = *refFile;
             if (path.empty()) {
                 if (cs.reference.file.empty())
@@ -262,6 +268,10 @@ void addDiagnoseVerbs(CLI::App& app) {
             const DiagnosisResult r = diagnose(cs, v, ref.time(), chans, label, o);
             const std::string dir = out->empty() ? (fs::path("reports") / "diagnosis" / cs.id).string() : *out;
             nlohmann::json j = toJson(r, cs);
+            for (const auto& vs : cs.variants)
+                if (vs.name == v && vs.param_set)
+                    j["parameter_set"] = {{"file", vs.param_set->file}, {"fitted_on", vs.param_set->fitted_on},
+                                          {"values", vs.param_set->values}, {"code_version", vs.param_set->code_version}};
             // Held-out runs: ISO 18571 of the nominal and the chosen model on
             // runs the fit did not see.
             nlohmann::json ho = nlohmann::json::array();

@@ -101,6 +101,8 @@ void addRunVerb(CLI::App& app) {
     cmd->add_flag("--diagnose", *withDiagnosis,
                   "also diagnose (quick) each case that has a reference time series, linked from the index "
                   "(minutes for the 3-D NBDL model)");
+    auto params = std::make_shared<std::string>();
+    cmd->add_option("--params", *params, "apply a parameter-set file (neckval calibrate) to every variant run");
     cmd->callback([=] {
         if (*all == !dirs->empty())
             throw std::invalid_argument("run: give --all or one or more CASE_DIRs (not both)");
@@ -129,6 +131,12 @@ void addRunVerb(CLI::App& app) {
                 if (!*all || !variant->empty()) throw;
                 summary.failed_cases.push_back({d, e.what()});
                 std::cerr << "neckval run: case " << d << " FAILED to load: " << e.what() << "\n";
+            }
+            if (!params->empty() && !reqs.empty() && reqs.back().spec.dir == d) {
+                CaseRequest& r = reqs.back();
+                const auto names = r.variants.empty() ? listVariants(r.spec) : r.variants;
+                const std::string v = applyParamsOption(r.spec, *params, names[0].empty() ? std::vector<std::string>{} : names);
+                if (names[0].empty()) r.variants = {v};  // a case without variants runs the one made for the set
             }
         }
         if (reqs.empty()) throw std::runtime_error("run: no case could be loaded");

@@ -259,6 +259,17 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
         const Verdict d = calcVerdict(r, v);
         h << "<p class=\"" << esc(d.status) << "\"><b>" << esc(describeVerdictStatus(d.status)) << ":</b> "
           << esc(d.why) << "</p>\n";
+        if (!v.variant.empty()) {
+            const VariantSpec& vs = cs.variant(v.variant);
+            if (vs.param_set) {
+                // Which parameter set made this result, and on what data it was fitted.
+                const AppliedParamSet& ps = *vs.param_set;
+                std::string vals;
+                for (const auto& x : ps.values) vals += (vals.empty() ? "" : ", ") + x;
+                h << "<p>Parameter set <code>" << esc(ps.file) << "</code> (" << esc(vals) << "), fitted on "
+                  << esc(ps.fitted_on) << "; " << esc(ps.code_version) << ", " << esc(ps.created) << ".</p>\n";
+            }
+        }
         if (!v.ok) continue;
         if (!v.variant.empty()) {
             const VariantSpec& vs = cs.variant(v.variant);

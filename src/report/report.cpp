@@ -358,6 +358,13 @@ json runScoresJson(const CaseSpec& cs, const std::vector<RunChannelScore>& score
     return out;
 }
 
+// The parameter set a variant applies (io/param_set.h), or null.
+const AppliedParamSet* findParamSet(const CaseSpec& cs, const std::string& variant) {
+    for (const auto& v : cs.variants)
+        if (v.name == variant && v.param_set) return &*v.param_set;
+    return nullptr;
+}
+
 }  // namespace
 
 json makeResultJson(const CaseResult& r) {
@@ -391,6 +398,9 @@ json makeResultJson(const CaseResult& r) {
         json jv;
         jv["name"] = v.variant;
         jv["description"] = v.description;
+        if (const AppliedParamSet* ps = findParamSet(cs, v.variant))
+            jv["parameter_set"] = {{"file", ps->file}, {"name", ps->name}, {"fitted_on", ps->fitted_on},
+                                   {"values", ps->values}, {"code_version", ps->code_version}, {"created", ps->created}};
         jv["ok"] = v.ok;
         if (!v.ok) jv["failure"] = v.failure;
         jv["steps"] = v.stats.steps;

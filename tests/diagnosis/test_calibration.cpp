@@ -1,0 +1,211 @@
+// Parameter sets and `neckval calibrate` (diagnose/calibration.h,
+// io/param_set.h).
+//
+// - Round trip: a set written, read back and applied to a variant gives
+//   exactly the model parameters the fit's own path (applyFreeParams) gives.
+// - Known answer on BioSID: a reference simulated with the stiffnesses
+//   scaled by 1.25 and the damping by 0.8 (set parameter by parameter with
+//   ModelSpec::setParam, not through the free-parameter or parameter-set
+//   code) is calibrated from the seed values (1, 1). This is a SELF-CHECK:
+//   the truth comes from the same simulator, so it shows the fit finds the
+//   minimum and the set carries it, not that the model is right.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <unistd.h>
+
+#include "diagnose/calibration.h"
+#include "diagnose/effects.h"
+#include "io/csv.h"
+#include "io/param_set.h"
+#include "io/spec_io.h"
+#include "model/builder.h"
+#include "sim/simulate.h"
+
+namespace fs = std::filesystem;
+
+namespace neckval {
+namespace {
+
+const std::string kSrc = NECKVAL_SOURCE_DIR;
+
+fs::path scratch(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("neckval_calib_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+TEST(ParamSet, WriteReadApplyGivesTheFitsModelParameters) {
+    const CaseSpec cs = loadCase(kSrc + "/cases/biosid-lateral-hnp");
+    const ModelSpec nominal = cs.modelFor("sim2");
+    const auto free = findFreeParams(cs, nominal);
+    ASSERT_EQ(free.size(), 2u);  // stiffness_scale, damping_scale (BioSID declares none: the defaults)
+    const std::vector<double> x = {1.2345678901234567, 0.7654321};
+    ModelSpec expected = nominal;
+    applyFreeParams(expected, nominal, free, x);
+
+    ParamSet ps;
+    ps.name = "round-trip";
+    ps.model = nominal.id;
+    ps.created = "2026-01-01T00:00:00Z";
+    ps.code_version = "test";
+    ps.cases.push_back({cs.id, cs.dir, "sim2", "test", {"reference"}, {}, 1.0, 0.5});
+    for (size_t i = 0; i < free.size(); ++i) ps.free.push_back(makeParamSetFree(free[i], nominal, x[i], 0.01));
+    const fs::path d = scratch("roundtrip");
+    const std::string file = (d / "set.toml").string();
+    writeParamSetAtomic(ps, file);
+    const ParamSet back = readParamSet(file);
+    EXPECT_EQ(back.model, nominal.id);
+    EXPECT_EQ(back.fittedOn(), cs.id + " runs reference");
+    ASSERT_EQ(back.free.size(), 2u);
+    EXPECT_EQ(back.free[0].value, x[0]);  // %.17g: the double itself
+    EXPECT_EQ(back.free[1].se, 0.01);
+
+    CaseSpec applied = cs;
+    applyParamSet(applied, "sim2", back);
+    const ModelSpec got = applied.modelFor("sim2");
+    int changed = 0;
+    for (const auto& [name, p] : expected.params) {
+        ASSERT_TRUE(got.params.count(name)) << name;
+        EXPECT_EQ(got.params.at(name).value, p.value) << name;  // bit for bit: SI written, SI read
+        changed += p.value != nominal.params.at(name).value;
+    }
+    EXPECT_EQ(changed, 12);  // 10 stiffnesses, 2 dampings
+    ASSERT_TRUE(applied.variant("sim2").param_set.has_value());
+    EXPECT_EQ(applied.variant("sim2").param_set->fitted_on, cs.id + " runs reference");
+    EXPECT_EQ(got.params.at("HN.kl1").origin.kind, "calibrated");
+    fs::remove_all(d);
+}
+
+// A copy of the BioSID case under root/cases/<name> (case.toml names ../../models/).
+fs::path copyBiosid(const fs::path& root, const std::string& name) {
+    const fs::path caseDir = root / "cases" / name;
+    fs::create_directories(root / "cases");
+    fs::copy(kSrc + "/cases/biosid-lateral-hnp", caseDir, fs::copy_options::recursive);
+    if (!fs::exists(root / "models")) fs::copy(kSrc + "/models", root / "models", fs::copy_options::recursive);
+    return caseDir;
+}
+
+// The case's compared channels simulated with every NP/HN law stiffness x
+// k and damping x c, set one by one (not through the code under test),
+// written to `file` (relative to the case).
+void writeTruth(const fs::path& caseDir, const std::string& file, double k, double c) {
+    const CaseSpec cs = loadCase(caseDir.string());
+    ModelSpec truth = cs.modelFor("sim2");
+    for (const std::string j : {"NP", "HN"}) {
+        for (const std::string p : {"kl1", "kl2", "ku1", "ku2", "kh"})
+            truth.setParam(j + "." + p, truth.params.at(j + "." + p).scalar() * k, {"assumed", "test truth"});
+        truth.setParam(j + ".c", truth.params.at(j + ".c").scalar() * c, {"assumed", "test truth"});
+    }
+    SimbodyModel model(truth, loadDrive(cs));
+    const Series s = simulate(model, cs.sim, cs.channels, nullptr);
+    std::vector<CsvOutColumn> cols{{"time", "s", &s.t}};
+    for (const auto& ch : s.channels)
+        if (ch.name == "hp_rotation" || ch.name == "hn_moment") cols.push_back({ch.name, ch.unit, &ch.values});
+    fs::create_directories((caseDir / file).parent_path());
+    writeCsvAtomic((caseDir / file).string(), {"synthetic truth (test)"}, cols);
+}
+
+TEST(Calibrate, RecoversAKnownStiffnessAndDampingScaleOnBiosid_SelfCheck) {
+    const fs::path root = scratch("known");
+    const fs::path caseDir = copyBiosid(root, "biosid");
+    writeTruth(caseDir, "reference/sim2_standin.csv", 1.25, 0.8);
+
+    CalibrationOptions o;
+    o.name = "known";
+    o.code_version = "test";
+    o.cma_iterations = 6;
+    o.polish_evals = 60;
+    const ParamSet ps = calibrateCases({{caseDir.string(), "sim2", {}}}, o);
+    ASSERT_EQ(ps.free.size(), 2u);
+    std::printf("one case: ");
+    std::printf("recovered %s %.6f +/- %.2g (truth 1.25), %s %.6f +/- %.2g (truth 0.8); J %.3g -> %.3g, %d simulations\n",
+                ps.free[0].name.c_str(), ps.free[0].value, ps.free[0].se, ps.free[1].name.c_str(), ps.free[1].value,
+                ps.free[1].se, ps.objective_before, ps.objective_after, ps.simulations);
+    // 0.1 %: noise-free truth, so what is left is the polish's stopping
+    // tolerance (1e-4 of the [0.5, 2] range: 1.5e-4) and the fit's integrator
+    // accuracy (1e-5 against the reference's 1e-4); measured 4e-6.
+    EXPECT_NEAR(ps.free[0].value, 1.25, 0.001 * 1.25) << ps.free[0].name;
+    EXPECT_NEAR(ps.free[1].value, 0.8, 0.001 * 0.8) << ps.free[1].name;
+    EXPECT_GT(ps.free[0].se, 0);
+    EXPECT_LT(ps.objective_after, 1e-3 * ps.objective_before);
+    ASSERT_EQ(ps.scores.size(), 1u);  // no runs: the reference
+    for (size_t c = 0; c < ps.scores[0].channels.size(); ++c) {
+        EXPECT_LT(ps.scores[0].seed[c], 0.95) << ps.scores[0].channels[c];       // the seed misses the truth
+        EXPECT_GT(ps.scores[0].calibrated[c], 0.99) << ps.scores[0].channels[c];  // the set finds it
+    }
+    fs::remove_all(root);
+}
+
+// Two cases fitted jointly, on a run subset: case "a" has runs A (truth
+// 1.25 / 0.8) and B (truth 1.6 / 1.2, held out), case "b" is driven by a
+// pulse 0.85 times as strong and has run A (the same truth). Fitting on
+// runs A recovers 1.25 / 0.8 (the mean with B would not); B is scored as
+// held out. SELF-CHECK, as above.
+TEST(Calibrate, JointFitOnARunSubsetOfTwoCases_SelfCheck) {
+    const fs::path root = scratch("joint");
+    const fs::path a = copyBiosid(root, "a"), b = copyBiosid(root, "b");
+    const CsvTable pulse = readCsv((b / "input/pulse.csv").string());
+    std::vector<double> weaker = pulse.column("pendulum_accel").values;
+    for (double& v : weaker) v *= 0.85;
+    writeCsvAtomic((b / "input/pulse.csv").string(), {"test: the BioSID pulse x 0.85"},
+                   {{"time", "s", &pulse.time()}, {"pendulum_accel", "m/s^2", &weaker}});
+    writeTruth(a, "reference/runs/A.csv", 1.25, 0.8);
+    writeTruth(a, "reference/runs/B.csv", 1.6, 1.2);
+    writeTruth(b, "reference/runs/A.csv", 1.25, 0.8);
+    writeTruth(b, "reference/sim2_standin.csv", 1.25, 0.8);
+    // then the runs declared (loadCase wants the files there)
+    for (const auto& c : {a, b}) {
+        std::string t;
+        {
+            std::ifstream in(c / "case.toml");
+            std::stringstream ss;
+            ss << in.rdbuf();
+            t = ss.str();
+        }
+        const std::string key = "label = \"sim2 model result";
+        ASSERT_NE(t.find(key), std::string::npos);
+        t.insert(t.find(key), "runs = \"reference/runs/*.csv\"\n");
+        std::ofstream(c / "case.toml") << t;
+    }
+
+    CalibrationOptions o;
+    o.name = "joint";
+    o.code_version = "test";
+    o.cma_iterations = 6;
+    o.polish_evals = 60;
+    o.jobs = 2;
+    const ParamSet ps = calibrateCases({{a.string(), "sim2", {"A"}}, {b.string(), "sim2", {"A"}}}, o);
+    std::printf("joint: %s %.6f, %s %.6f; J %.3g -> %.3g\n", ps.free[0].name.c_str(), ps.free[0].value,
+                ps.free[1].name.c_str(), ps.free[1].value, ps.objective_before, ps.objective_after);
+    EXPECT_NEAR(ps.free[0].value, 1.25, 0.001 * 1.25);  // the tolerance of the one-case test
+    EXPECT_NEAR(ps.free[1].value, 0.8, 0.001 * 0.8);
+    ASSERT_EQ(ps.cases.size(), 2u);
+    EXPECT_EQ(ps.cases[0].runs, std::vector<std::string>{"A"});
+    EXPECT_EQ(ps.cases[0].held_out, std::vector<std::string>{"B"});
+    EXPECT_EQ(ps.fittedOn(), "biosid-lateral-hnp runs A; biosid-lateral-hnp runs A");
+    EXPECT_NEAR(ps.objective_before, ps.cases[0].objective_before + ps.cases[1].objective_before,
+                1e-12 * ps.objective_before);  // J is the sum over the cases
+    ASSERT_EQ(ps.scores.size(), 3u);  // a: A, B; b: A
+    EXPECT_TRUE(ps.scores[0].fitted);
+    EXPECT_FALSE(ps.scores[1].fitted);
+    EXPECT_GT(ps.scores[0].calibrated[1], 0.99);  // hn_moment on a fitted run: the truth found
+    EXPECT_LT(ps.scores[1].calibrated[1], 0.99);  // the held-out run B had another truth
+    // Another model or other free parameters cannot be calibrated together.
+    try {
+        calibrateCases({{a.string(), "sim2", {"A"}}, {kSrc + "/cases/nbdl-frontal-15g", "", {}}}, o);
+        ADD_FAILURE() << "two models calibrated together";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("expected one model for a parameter set"), std::string::npos) << e.what();
+    }
+    fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace neckval
