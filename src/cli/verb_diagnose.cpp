@@ -35,6 +35,67 @@ std::string esc(const std::string& s) {
 
 }  // namespace
 
+namespace {
+
+// The best model's parameters as a user applies them: unit, meaning,
+// interval, warnings where the fit is not physical (a bound hit, an
+// interval through the no-effect value), how to apply it, and whether the
+// residual it leaves is noise or still structured.
+void writeApplyingSection(std::ostringstream& h, const nlohmann::json& j, const CaseSpec& cs) {
+    const std::string best = j.value("best_model", std::string());
+    const nlohmann::json* model = nullptr;
+    for (const auto& c : j["ranked_models"])
+        if (c["id"] == best) model = &c;
+    h << "<h2>The result, and how to apply it</h2>\n";
+    if (!model || (*model)["parameters"].empty()) {
+        h << "<p>The best model (" << esc(best) << ") has no fitted parameters.</p>\n";
+    } else {
+        h << "<table><tr><th>parameter</th><th>value</th><th>95 % interval</th><th>unit</th><th>meaning</th>"
+             "<th>warning</th></tr>\n";
+        for (const auto& p : (*model)["parameters"]) {
+            if (p["value"].is_null()) continue;
+            std::string warn;
+            if (p.value("at_bound", false))
+                warn = "stopped at a bound of its range: the data want more; the value is a limit, not an estimate";
+            if (p["se"].is_null()) warn += std::string(warn.empty() ? "" : "; ") + "no standard error (the fit could not "
+                                                                                    "resolve it)";
+            h << "<tr><td>" << esc(p["name"].get<std::string>()) << "</td><td>"
+              << fmt::format("{:.4g}", p["value"].get<double>()) << "</td><td>"
+              << (p["se"].is_null() ? std::string("&ndash;")
+                                    : fmt::format("{:.4g} .. {:.4g}", p["ci95"][0].get<double>(), p["ci95"][1].get<double>()))
+              << "</td><td>" << esc(p["unit"].get<std::string>()) << "</td><td>" << esc(p.value("meaning", std::string()))
+              << "</td><td" << (warn.empty() ? ">" : " class=\"warn\">") << esc(warn) << "</td></tr>\n";
+        }
+        h << "</table>\n";
+    }
+    h << "<p>To apply: the free parameters (scale factors of the case's <code>[diagnosis.free]</code>) are fitted and "
+         "stored by <code>neckval calibrate " << esc(cs.dir) << " --out PARAMS.toml</code> and applied with "
+         "<code>--params PARAMS.toml</code> (or <code>--set NAME=VALUE</code> on each target parameter); an effect "
+         "is a mechanism the model lacks: <code>neckval synthesize " << esc(cs.dir) << " --effect " << esc(best)
+      << " --set ...</code> runs the model with it, and the model file needs it added to keep it.</p>\n";
+    // The residual the best model leaves: white (noise) or structured.
+    std::vector<std::string> structured;
+    int white = 0, total = 0;
+    for (const auto& s : j["residuals"])
+        if (s["model"] == best) {
+            ++total;
+            if (s["white"].get<bool>()) ++white;
+            else structured.push_back(s["channel"].get<std::string>());
+        }
+    if (total) {
+        h << "<p><b>What is left:</b> after " << esc(best) << " the residual is white (Ljung-Box, 5 %) on " << white
+          << " of " << total << " channel(s)";
+        if (!structured.empty()) {
+            h << "; still structured on ";
+            for (size_t i = 0; i < structured.size(); ++i) h << (i ? ", " : "") << esc(structured[i]);
+            h << ": something the candidates do not describe remains";
+        }
+        h << ".</p>\n";
+    }
+}
+
+}  // namespace
+
 void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nlohmann::json& j,
                         const std::vector<double>& ref_t,
                         const std::vector<std::pair<std::string, std::vector<double>>>& ref, const std::string& dir) {
@@ -43,7 +104,7 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     char b[512];
     h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis " << esc(cs.id)
       << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}"
+         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}.warn{background:#fff3e0}"
          "img{width:520px;border:1px solid #ddd}</style></head><body>\n";
     h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
     h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
@@ -84,8 +145,9 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
         h << b << "<td>" << ps << "</td><td>" << esc(c["cause"].get<std::string>()) << "</td></tr>\n";
     }
     h << "</table>\n";
+    writeApplyingSection(h, j, cs);
     if (!r.skipped.empty()) {
-        h << "<p>Not applicable here: ";
+        h << "<p><b>Causes that could not be tested here</b> (no catalog effect applies to this case): ";
         for (const auto& s : r.skipped) h << esc(s) << "; ";
         h << "</p>\n";
     }

@@ -465,10 +465,14 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     R.candidates.push_back(rec);
     for (const auto& c : eff) R.candidates.push_back(c);
 
-    // 6a. residual analysis of the nominal and the recalibrated model
+    // 6a. residual analysis of the nominal and the recalibrated model, and
+    // of the named effect (what it leaves: noise, or still structure)
     std::vector<double> input(N);
     for (size_t k = 0; k < N; ++k) input[k] = drive.calcInput(T.t[k]);
-    for (const ModelCandidate* c : {&nom, &rec}) {
+    std::vector<const ModelCandidate*> analysed{&nom, &rec};
+    for (const auto* c : ranked)
+        if (c->id == R.best_id && c != &nom && c != &rec) analysed.push_back(c);
+    for (const ModelCandidate* c : analysed) {
         if (!c->fit.best.ok) continue;
         for (size_t ch = 0; ch < nc; ++ch) {
             ResidualStats rs;
@@ -680,7 +684,9 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
         for (size_t i = 0; i < c->fit.x.size(); ++i)
             params.push_back({{"name", c->fit.names[i]}, {"value", num(c->fit.x[i])}, {"se", num(c->fit.se[i])},
                               {"ci95", {num(c->fit.x[i] - 1.96 * c->fit.se[i]), num(c->fit.x[i] + 1.96 * c->fit.se[i])}},
-                              {"unit", c->fit.units[i]}});
+                              {"unit", c->fit.units[i]},
+                              {"meaning", i < c->fit.meanings.size() ? c->fit.meanings[i] : std::string()},
+                              {"at_bound", i < c->fit.at_bound.size() && c->fit.at_bound[i]}});
         cands.push_back({{"id", c->id}, {"title", c->title}, {"cause", c->cause}, {"k", c->k},
                          {"objective", num(c->fit.best.objective)}, {"ok", c->fit.best.ok},
                          {"minus2logL", num(c->m2logL)}, {"aicc", num(c->aicc)}, {"bic", num(c->bic)},

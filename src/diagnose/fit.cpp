@@ -187,8 +187,19 @@ double nloptObjective(const std::vector<double>& u, std::vector<double>&, void* 
 FitResult fit(const FitObjective& p, const FitOptions& o) {
     const size_t n = p.trial().size();
     FitResult r;
-    for (const auto& f : p.trial().free) { r.names.push_back(f.name); r.units.push_back(f.unit); }
-    for (const auto& e : p.trial().effect_params) { r.names.push_back(e.name); r.units.push_back(e.unit); }
+    for (const auto& f : p.trial().free) {
+        r.names.push_back(f.name);
+        r.units.push_back(f.unit);
+        std::string targets;
+        for (const auto& q : f.params) targets += (targets.empty() ? "" : ", ") + q;
+        r.meanings.push_back((f.mode == "scale" ? "scale factor on " : "value of ") + targets);
+    }
+    for (const auto& e : p.trial().effect_params) {
+        r.names.push_back(e.name);
+        r.units.push_back(e.unit);
+        r.meanings.push_back(e.meaning);
+    }
+    r.at_bound.assign(n, false);
     if (n == 0) {
         r.best = p.evaluate({});
         r.evaluations = p.evaluations();
@@ -255,6 +266,7 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     }
     const std::vector<double> u = d.bestU.empty() ? starts.front() : d.bestU;
     r.x = p.fromUnit(u);
+    for (size_t i = 0; i < n; ++i) r.at_bound[i] = u[i] < 0.005 || u[i] > 0.995;
     r.best = p.evaluate(r.x);
 
     // Standard errors: Gauss-Newton covariance of the unit coordinates from

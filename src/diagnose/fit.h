@@ -106,6 +106,8 @@ private:
 struct FitResult {
     std::vector<double> x, se;  // parameters and standard errors (own units)
     std::vector<std::string> names, units;
+    std::vector<std::string> meanings;  // what each parameter is (an effect's; a free parameter's targets)
+    std::vector<bool> at_bound;         // the fit stopped within 0.5 % of a bound: the data want more
     Evaluation best;
     int evaluations = 0;              // simulations
     bool converged = false;

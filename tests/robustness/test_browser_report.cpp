@@ -103,6 +103,8 @@ TEST(BrowserReport, DiagnosisPageLoadsClean) {
     char want[64];
     std::snprintf(want, sizeof want, "BIC weight %.2f;", weight);
     EXPECT_NE(text.find(want), std::string::npos) << "page does not say '" << want << "':\n" << text.substr(0, 600);
+    EXPECT_NE(text.find("The result, and how to apply it"), std::string::npos) << "the page says how to apply the fit";
+    EXPECT_NE(text.find("What is left:"), std::string::npos) << "the page says whether the residual is noise";
     std::snprintf(want, sizeof want, "%d simulations, ", j.at("evaluations").get<int>());
     EXPECT_NE(text.find(want), std::string::npos) << "page does not say '" << want << "':\n" << text.substr(0, 600);
     fs::remove_all(out);
