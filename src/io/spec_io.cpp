@@ -624,7 +624,11 @@ CaseSpec loadCase(const std::string& case_dir) {
     top.allowOnly({"case", "input", "simulation", "scoring", "reference", "channel",
                    "requirement", "variant", "diagnosis", "xy_plot"});
     const Tbl c = top.sub("case");
-    c.allowOnly({"id", "title", "seed", "description", "model", "default_variant"});
+    c.allowOnly({"id", "title", "seed", "description", "model", "default_variant", "series", "severity",
+                 "series_peaks"});
+    cs.series = c.str("series", false);
+    cs.severity = c.str("severity", !cs.series.empty());
+    cs.series_peaks = c.strings("series_peaks");
     cs.id = c.str("id");
     cs.title = c.str("title");
     cs.seed = c.str("seed");
@@ -739,6 +743,8 @@ CaseSpec loadCase(const std::string& case_dir) {
         if (!chNames.insert(ch.name).second) ct.fail("name", "'" + ch.name + "' is used twice");
         cs.channels.push_back(ch);
     }
+    for (const auto& name : cs.series_peaks)
+        if (!chNames.count(name)) c.fail("series_peaks", "'" + name + "' is not a channel of this case");
     for (const Tbl& xt : top.arrayOfTables("xy_plot", false)) {
         xt.allowOnly({"name", "x", "y", "title"});
         XYPlotSpec xp{xt.str("name"), xt.str("x"), xt.str("y"), xt.str("title", false)};
@@ -750,7 +756,7 @@ CaseSpec loadCase(const std::string& case_dir) {
         RequirementSpec r;
         rt.allowOnly({"id", "kind", "channel", "other_channel", "text", "level", "time",
                       "time_tol", "value", "value_tol", "lo", "hi", "window", "variants", "provenance",
-                      "role", "role_reason"});
+                      "role", "role_reason", "direction"});
         r.variants = rt.strings("variants");
         r.id = rt.str("id");
         r.kind = rt.str("kind");
@@ -778,6 +784,14 @@ CaseSpec loadCase(const std::string& case_dir) {
             r.level = q("level", ch->si_unit);
             r.time = q("time", "s");
             r.time_tol = q("time_tol", "s");
+        } else if (r.kind == "peak_time") {
+            r.time = q("time", "s");
+            r.time_tol = q("time_tol", "s");
+        } else if (r.kind == "value_at_peak") {
+            r.other_channel = rt.str("other_channel");
+            if (!chNames.count(r.other_channel)) rt.fail("other_channel", "'" + r.other_channel + "' is not a channel of this case");
+            r.value = q("value", ch->si_unit);
+            r.value_tol = q("value_tol", ch->si_unit);
         } else if (r.kind == "value_at_crossing") {
             r.other_channel = rt.str("other_channel");
             const ChannelSpec* oc = nullptr;
@@ -801,7 +815,14 @@ CaseSpec loadCase(const std::string& case_dir) {
             if (!(r.window > 0)) rt.fail("window", "must be > 0 (the HIC's maximum window, e.g. 15 or 36 ms)");
         } else {
             rt.fail("kind", "'" + r.kind + "'; expected peak_within, peak_at_most, crossing_time, "
-                            "value_at_crossing, peak_target or hic_target");
+                            "value_at_crossing, peak_time, value_at_peak, peak_target or hic_target");
+        }
+        if (rt.has("direction")) {
+            if (r.kind != "crossing_time" && r.kind != "value_at_crossing")
+                rt.fail("direction", "only crossing_time and value_at_crossing have a direction");
+            r.direction = rt.str("direction");
+            if (r.direction != "rising" && r.direction != "falling")
+                rt.fail("direction", "'" + r.direction + "'; expected rising or falling");
         }
         cs.requirements.push_back(r);
     }

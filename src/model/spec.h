@@ -136,7 +136,11 @@ struct ChannelSpec {
 };
 
 // A published requirement checked pass/fail. Kinds: peak_within,
-// peak_at_most, crossing_time, value_at_crossing, peak_target (the
+// peak_at_most, crossing_time and value_at_crossing (at the first rising
+// crossing of `level`, or with direction "falling" the first crossing back
+// down after the channel's maximum), peak_time (the maximum at time +/-
+// time_tol), value_at_peak (the channel's value when other_channel peaks),
+// peak_target (the
 // extremum with the sign of `value` lies within value +/- value_tol at
 // time +/- time_tol: a published peak reproduced), hic_target (HIC of an
 // acceleration channel, max window `window`, within value +/- value_tol).
@@ -144,6 +148,7 @@ struct RequirementSpec {
     std::string id, kind, channel, other_channel, text;
     double level = 0, time = 0, time_tol = 0, value = 0, value_tol = 0, lo = 0, hi = 0;
     double window = 0;  // s, hic_target's maximum window (0.015, 0.036, ...)
+    std::string direction = "rising";  // crossing_time, value_at_crossing: rising | falling
     // The variants it applies to (empty: all); a published model result
     // belongs to the configuration it was computed for.
     std::vector<std::string> variants;
@@ -233,6 +238,11 @@ struct DiagnosisSpec {
 
 struct CaseSpec {
     std::string id, title, description, dir, path, seed;
+    // A series of cases of one experiment at several severities (NBDL
+    // frontal 8, 12, 15 g): the report puts them side by side, with the
+    // peaks of `series_peaks` channels against the measured runs' range.
+    std::string series, severity;
+    std::vector<std::string> series_peaks;
     std::string model_file;  // relative to the case dir
     ModelSpec model;
     InputSpec input;

@@ -1,5 +1,7 @@
 #include "pipeline/run_case.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -32,6 +34,21 @@ double firstCrossing(const std::vector<double>& t, const std::vector<double>& y,
         if (y[k] >= level && y[k - 1] < level)
             return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]);
     return std::nan("");
+}
+
+// The first time y comes back down through `level` after its maximum
+// (a falling crossing); NaN if it never does.
+double fallingCrossing(const std::vector<double>& t, const std::vector<double>& y, double level) {
+    if (y.empty()) return std::nan("");
+    const size_t imax = static_cast<size_t>(std::max_element(y.begin(), y.end()) - y.begin());
+    for (size_t k = imax + 1; k < y.size(); ++k)
+        if (y[k] <= level && y[k - 1] > level)
+            return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]);
+    return std::nan("");
+}
+
+double crossingOf(const RequirementSpec& r, const std::vector<double>& t, const std::vector<double>& y) {
+    return r.direction == "falling" ? fallingCrossing(t, y, r.level) : firstCrossing(t, y, r.level);
 }
 
 double interpAt(const std::vector<double>& t, const std::vector<double>& y, double tq) {
@@ -119,24 +136,24 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         std::snprintf(buf, sizeof buf, "peak %.3g %s at %.1f ms", out.value, ch.unit.c_str(), t[imax] * 1e3);
         out.detail = buf;
     } else if (r.kind == "crossing_time") {
-        const double tc = firstCrossing(t, v, r.level);
+        const double tc = crossingOf(r, t, v);
         out.value_unit = "ms";
         out.lo = (r.time - r.time_tol) * 1e3;
         out.hi = (r.time + r.time_tol) * 1e3;
         out.value = tc * 1e3;
         out.pass = std::isfinite(tc) && std::abs(tc - r.time) <= r.time_tol + 1e-12;
-        std::snprintf(buf, sizeof buf, "%s reaches %.3g %s at %s", r.channel.c_str(), r.level * toDisp,
-                      ch.unit.c_str(), std::isfinite(tc) ? (std::to_string(tc * 1e3).substr(0, 6) + " ms").c_str() : "never");
-        out.detail = buf;
+        out.detail = fmt::format("{} {} {:.3g} {} {}", r.channel, r.direction == "falling" ? "falls back to" : "reaches",
+                                 r.level * toDisp, ch.unit,
+                                 std::isfinite(tc) ? fmt::format("at {:.2f} ms", tc * 1e3) : std::string("never"));
     } else if (r.kind == "value_at_crossing") {
         const ChannelSpec& oc = channelSpec(cs, r.other_channel);
-        const double tc = firstCrossing(t, [&] {
+        const double tc = crossingOf(r, t, [&] {
             std::vector<double> o;
             const auto& ov = s.get(r.other_channel).values;
             for (size_t k = 0; k < s.t.size(); ++k)
                 if (s.t[k] >= cs.scoring.t_start - 1e-12 && s.t[k] <= cs.scoring.t_end + 1e-12) o.push_back(ov[k]);
             return o;
-        }(), r.level);
+        }());
         out.value_unit = ch.unit;
         out.lo = (r.value - r.value_tol) * toDisp;
         out.hi = (r.value + r.value_tol) * toDisp;
@@ -144,8 +161,8 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
             const double val = interpAt(t, v, tc);
             out.value = val * toDisp;
             out.pass = std::abs(val - r.value) <= r.value_tol + 1e-12;
-            std::snprintf(buf, sizeof buf, "%.3g %s when %s reaches %.3g %s (t = %.1f ms)", out.value,
-                          ch.unit.c_str(), r.other_channel.c_str(),
+            std::snprintf(buf, sizeof buf, "%.3g %s when %s %s %.3g %s (t = %.1f ms)", out.value,
+                          ch.unit.c_str(), r.other_channel.c_str(), r.direction == "falling" ? "falls back to" : "reaches",
                           r.level / parseUnit(oc.unit).to_si, oc.unit.c_str(), tc * 1e3);
         } else {
             out.value = std::nan("");
@@ -154,6 +171,32 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
                           r.level / parseUnit(oc.unit).to_si, oc.unit.c_str());
         }
         out.detail = buf;
+    } else if (r.kind == "peak_time") {
+        // The time of the channel's maximum (a table row "max at 60 ms").
+        const size_t imax = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+        out.value = t[imax] * 1e3;
+        out.value_unit = "ms";
+        out.lo = (r.time - r.time_tol) * 1e3;
+        out.hi = (r.time + r.time_tol) * 1e3;
+        out.pass = std::abs(t[imax] - r.time) <= r.time_tol + 1e-12;
+        out.detail = fmt::format("maximum {:.4g} {} at {:.1f} ms", v[imax] * toDisp, ch.unit, t[imax] * 1e3);
+    } else if (r.kind == "value_at_peak") {
+        // The channel's value when the other channel is at its maximum.
+        const ChannelSpec& oc = channelSpec(cs, r.other_channel);
+        const auto& ov = s.get(r.other_channel).values;
+        size_t imax = 0;
+        bool any = false;
+        for (size_t k = 0; k < s.t.size(); ++k)
+            if (s.t[k] >= cs.scoring.t_start - 1e-12 && s.t[k] <= cs.scoring.t_end + 1e-12 && (!any || ov[k] > ov[imax]))
+                imax = k, any = true;
+        const double val = y[imax];
+        out.value = val * toDisp;
+        out.value_unit = ch.unit;
+        out.lo = (r.value - r.value_tol) * toDisp;
+        out.hi = (r.value + r.value_tol) * toDisp;
+        out.pass = std::abs(val - r.value) <= r.value_tol + 1e-12;
+        out.detail = fmt::format("{:.3g} {} when {} peaks ({:.4g} {} at {:.1f} ms)", out.value, ch.unit, r.other_channel,
+                                 ov[imax] / parseUnit(oc.unit).to_si, oc.unit, s.t[imax] * 1e3);
     } else if (r.kind == "peak_target") {
         // The extremum with the target's sign: a published peak (value and
         // time) reproduced within value_tol and time_tol.

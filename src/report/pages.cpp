@@ -3,6 +3,7 @@
 // any browser and in a test that loads it (tests/robustness/test_browser_report).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <filesystem>
@@ -145,6 +146,90 @@ std::string channelPlotBase(const std::string& variant, const std::string& chann
     return safeName(variant) + "/" + channel;
 }
 
+// The maximum of a channel in display units (NaN if absent or empty).
+double peakOf(const Series& sr, const std::string& channel, const std::string& unit) {
+    for (const auto& c : sr.channels)
+        if (c.name == channel && !c.values.empty())
+            return toDisplay(*std::max_element(c.values.begin(), c.values.end()), unit);
+    return NAN;
+}
+
+// Cases of one series (NBDL frontal 8, 12, 15 g) side by side: per severity
+// and compared channel the R of each variant beside the human ceiling, and
+// the peaks of the series' channels against the measured runs' range.
+void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
+    std::vector<std::string> names;
+    for (const CaseResult* c : s.cases)
+        if (!c->spec.series.empty() && std::find(names.begin(), names.end(), c->spec.series) == names.end())
+            names.push_back(c->spec.series);
+    for (const auto& name : names) {
+        std::vector<const CaseResult*> cases;
+        std::vector<std::string> variants;
+        for (const CaseResult* c : s.cases)
+            if (c->spec.series == name) {
+                cases.push_back(c);
+                for (const auto& v : c->variants)
+                    if (std::find(variants.begin(), variants.end(), safeName(v.variant)) == variants.end())
+                        variants.push_back(safeName(v.variant));
+            }
+        h << "<h2>Severity series: " << esc(name) << "</h2>\n<table><tr><th>severity</th><th>channel</th>";
+        for (const auto& vn : variants) h << "<th>R: " << esc(vn) << "</th>";
+        h << "<th>human ceiling R <small>(each run vs the others' mean: mean, range)</small></th></tr>\n";
+        for (const CaseResult* c : cases) {
+            const std::string link = "<a href=\"" + esc(c->spec.id) + "/index.html\">" + esc(c->spec.severity) + "</a>";
+            if (!c->has_reference) {
+                h << "<tr><td>" << link << "</td><td colspan=\"" << variants.size() + 2
+                  << "\">no reference: " << esc(c->spec.reference.label) << "</td></tr>\n";
+                continue;
+            }
+            for (const auto& ch : c->spec.channels) {
+                if (!ch.compare) continue;
+                h << "<tr><td>" << link << "</td><td>" << esc(ch.name) << "</td>";
+                for (const auto& vn : variants) {
+                    std::string cell = "&ndash;";
+                    for (const auto& v : c->variants)
+                        if (safeName(v.variant) == vn)
+                            for (const auto& sc : v.scores)
+                                if (sc.channel == ch.name)
+                                    cell = "<span class=\"" + esc(sc.iso.grade) + "\">" + num(sc.iso.total, "{:.3f}") + "</span>";
+                    h << "<td>" << cell << "</td>";
+                }
+                h << "<td>" << runRange(c->ceiling, ch.name) << "</td></tr>\n";
+            }
+        }
+        h << "</table>\n<table><tr><th>severity</th><th>peak</th>";
+        for (const auto& vn : variants) h << "<th>" << esc(vn) << "</th>";
+        h << "<th>measured runs (min&ndash;max, n)</th></tr>\n";
+        for (const CaseResult* c : cases)
+            for (const auto& chName : c->spec.series_peaks) {
+                std::string unit;
+                for (const auto& ch : c->spec.channels)
+                    if (ch.name == chName) unit = ch.unit;
+                h << "<tr><td>" << esc(c->spec.severity) << "</td><td>max " << esc(chName) << " [" << esc(unit) << "]</td>";
+                double lo = HUGE_VAL, hi = -HUGE_VAL;
+                int n = 0;
+                for (const auto& run : c->runs)
+                    if (run.has(chName)) {
+                        const auto& y = run.column(chName).values;
+                        const double pk = toDisplay(*std::max_element(y.begin(), y.end()), unit);
+                        lo = std::min(lo, pk), hi = std::max(hi, pk), ++n;
+                    }
+                for (const auto& vn : variants) {
+                    std::string cell = "&ndash;";
+                    for (const auto& v : c->variants)
+                        if (safeName(v.variant) == vn && v.ok) {
+                            const double pk = peakOf(v.series, chName, unit);
+                            const bool inside = n && pk >= lo && pk <= hi;
+                            cell = "<span class=\"" + std::string(n ? (inside ? "pass" : "fail") : "") + "\">" + num(pk, "{:.4g}") + "</span>";
+                        }
+                    h << "<td>" << cell << "</td>";
+                }
+                h << "<td>" << (n ? fmt::format("{:.4g}&ndash;{:.4g}, {}", lo, hi, n) : std::string("no runs (blind)")) << "</td></tr>\n";
+            }
+        h << "</table>\n";
+    }
+}
+
 }  // namespace
 
 void writeIndexHtml(const RunSummary& s, const std::string& dir) {
@@ -182,6 +267,7 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
          "population). R: ISO/TS 18571 (0.4 Z + 0.2 E<sub>P</sub> + 0.2 E<sub>M</sub> + 0.2 E<sub>S</sub>; "
          "excellent &gt; 0.94, good &gt; 0.80, fair &gt; 0.58, else poor), over each case's scoring interval. "
          "<i>regression</i>: this run against the case's stored baseline (expected.json).</p>\n";
+    writeSeriesSummary(h, s);
     h << "<h2>Cases</h2>\n<ul>\n";
     for (const CaseResult* c : s.cases)
         h << "<li><a href=\"" << esc(c->spec.id) << "/index.html\">" << esc(c->spec.title) << "</a> <small>("

@@ -326,11 +326,31 @@ std::vector<Overlay> overlaysFor(const CaseSpec& cs, const VariantResult& v, con
             // Box at the time the other channel reached its level.
             double tc = NAN;
             const auto& ov = v.series.get(r.other_channel).values;
-            for (size_t k = 1; k < ov.size(); ++k)
-                if (ov[k] >= r.level && ov[k - 1] < r.level) { tc = v.series.t[k] * 1e3; break; }
+            const size_t from = r.direction == "falling"
+                                    ? static_cast<size_t>(std::max_element(ov.begin(), ov.end()) - ov.begin()) + 1
+                                    : 1;
+            for (size_t k = std::max<size_t>(from, 1); k < ov.size(); ++k)
+                if (r.direction == "falling" ? (ov[k] <= r.level && ov[k - 1] > r.level)
+                                             : (ov[k] >= r.level && ov[k - 1] < r.level)) {
+                    tc = v.series.t[k] * 1e3;
+                    break;
+                }
             if (std::isnan(tc)) tc = r.time * 1e3;
             std::snprintf(lab, sizeof lab, "%s: %.3g..%.3g %s", r.id.c_str(), res.lo, res.hi, u.c_str());
             out.push_back({tc - 1.0, tc + 1.0, res.lo, res.hi, lab, res.pass});
+        } else if (r.kind == "peak_time") {
+            // A band: the time window the maximum must fall in, at its height.
+            const auto& y = v.series.get(channel).values;
+            const double top = toDisplay(*std::max_element(y.begin(), y.end()), u);
+            const double span = 0.03 * std::max(1.0, std::abs(top));
+            out.push_back({res.lo, res.hi, top - span, top + span,
+                           fmt::format("{}: maximum at {:.3g}..{:.3g} ms", r.id, res.lo, res.hi), res.pass});
+        } else if (r.kind == "value_at_peak") {
+            const auto& ov = v.series.get(r.other_channel).values;
+            const double tp = v.series.t[static_cast<size_t>(std::max_element(ov.begin(), ov.end()) - ov.begin())] * 1e3;
+            out.push_back({tp - 1.0, tp + 1.0, res.lo, res.hi,
+                           fmt::format("{}: {:.3g}..{:.3g} {} at the {} peak", r.id, res.lo, res.hi, u, r.other_channel),
+                           res.pass});
         } else if (r.kind == "peak_target") {
             // Box: published peak value +/- tolerance at its time +/- tolerance.
             std::snprintf(lab, sizeof lab, "%s: %.4g %s at %.0f ms", r.id.c_str(), toDisplay(r.value, u), u.c_str(),
@@ -371,6 +391,32 @@ json makeResultJson(const CaseResult& r) {
                   {"sign_convention", cs.input.sign_convention}};
     j["reference"] = {{"file", cs.reference.file}, {"label", cs.reference.label},
                       {"provenance", provenanceJson(cs.reference.origin)}};
+    if (!cs.series.empty()) {
+        // The severity series' peaks (the report's summary table): each
+        // variant's maximum against the measured runs' range.
+        json peaks = json::array();
+        for (const auto& name : cs.series_peaks) {
+            const ChannelSpec& ch = channelOf(cs, name);
+            json runs = nullptr;
+            double lo = HUGE_VAL, hi = -HUGE_VAL;
+            int n = 0;
+            for (const auto& run : r.runs)
+                if (run.has(name)) {
+                    const auto& y = run.column(name).values;
+                    const double pk = toDisplay(*std::max_element(y.begin(), y.end()), ch.unit);
+                    lo = std::min(lo, pk), hi = std::max(hi, pk), ++n;
+                }
+            if (n) runs = {{"min", num(lo)}, {"max", num(hi)}, {"n", n}};
+            json vars = json::object();
+            for (const auto& v : r.variants)
+                if (v.ok) {
+                    const auto& y = v.series.get(name).values;
+                    vars[safeName(v.variant)] = num(toDisplay(*std::max_element(y.begin(), y.end()), ch.unit));
+                }
+            peaks.push_back({{"channel", name}, {"unit", ch.unit}, {"measured_runs", runs}, {"model", vars}});
+        }
+        j["series"] = {{"name", cs.series}, {"severity", cs.severity}, {"peaks", peaks}};
+    }
     j["scored"] = r.has_reference;  // a case without a reference is run and reported, never scored
     if (!r.ceiling.empty())
         j["human_ceiling"] = {{"method", "ISO/TS 18571 R of each measured run against the pointwise mean of the "

@@ -122,6 +122,59 @@ TEST(CheckRequirement, ValueAtCrossing) {
     EXPECT_TRUE(std::isnan(never.value));
 }
 
+TEST(CheckRequirement, FallingCrossingTime) {
+    // y = 3 sin(pi t) comes back down through 1.5 m after its peak at
+    // t = 5/6 s (sin(5 pi / 6) = 1/2); the rising crossing is at 1/6 s.
+    // Linear interpolation of the sine errs by at most ~2e-4 ms here.
+    RequirementSpec r = req("crossing_time", "y");
+    r.level = 1.5;
+    r.direction = "falling";
+    r.time = 5.0 / 6.0, r.time_tol = 1e-5;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass) << ok.detail;
+    EXPECT_NEAR(ok.value, 1e3 * 5.0 / 6.0, 2e-3);  // ms
+    r.direction = "rising";  // the same row read on the way up is at 1/6 s: fails
+    EXPECT_FALSE(run(r).pass);
+    r.time = 1.0 / 6.0;
+    EXPECT_TRUE(run(r).pass);
+}
+
+TEST(CheckRequirement, ValueAtAFallingCrossing) {
+    // q = t^2 when y falls back through 1.5 m (t = 5/6 s): 25/36 m.
+    RequirementSpec r = req("value_at_crossing", "q");
+    r.other_channel = "y";
+    r.level = 1.5;
+    r.direction = "falling";
+    r.value = 25.0 / 36.0, r.value_tol = 1e-5;
+    EXPECT_TRUE(run(r).pass);
+    r.direction = "rising";  // at t = 1/6 s q is 1/36 m: fails
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, PeakTime) {
+    // The maximum of 3 sin(pi t) is at 0.5 s (a sample), not at the 100 m
+    // excursion after the interval.
+    RequirementSpec r = req("peak_time", "y");
+    r.time = 0.5, r.time_tol = 1e-6;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, 500.0, 1e-9);  // ms
+    r.time = 0.51, r.time_tol = 0.005;   // 10 ms late, 5 ms allowed
+    EXPECT_FALSE(run(r).pass);
+}
+
+TEST(CheckRequirement, ValueAtPeak) {
+    // r = 2 t when y peaks (t = 0.5 s): 1 m.
+    RequirementSpec r = req("value_at_peak", "r");
+    r.other_channel = "y";
+    r.value = 1.0, r.value_tol = 1e-9;
+    const RequirementResult ok = run(r);
+    EXPECT_TRUE(ok.pass);
+    EXPECT_NEAR(ok.value, 1.0, 1e-12);
+    r.value = 1.01, r.value_tol = 0.005;
+    EXPECT_FALSE(run(r).pass);
+}
+
 TEST(CheckRequirement, PeakTargetTakesTheExtremumWithTheTargetsSign) {
     // n = -3 sin(pi t): its minimum -3 m at 0.5 s.
     RequirementSpec r = req("peak_target", "n");
