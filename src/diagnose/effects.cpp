@@ -13,22 +13,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Which parameters of each law type are stiffnesses and dampings.
-const std::map<std::string, std::vector<std::string>>& stiffnessParams() {
-    static const std::map<std::string, std::vector<std::string>> m = {
-        {"atb_flexure", {"k1", "k2", "k3"}},
-        {"nine_parameter", {"kl1", "kl2", "ku1", "ku2", "kh"}},
-        {"spring_damper", {"k"}},
-        {"voigt_slip", {"slip_k1", "slip_k2"}},
-    };
-    return m;
-}
-const std::map<std::string, std::string>& dampingParam() {
-    static const std::map<std::string, std::string> m = {
-        {"atb_flexure", "c"}, {"nine_parameter", "c"}, {"spring_damper", "d"}, {"voigt_slip", "slip_c1"}};
-    return m;
-}
-
 const JointLawSpec* lawAt(const ModelSpec& m, const std::string& joint) {
     for (const auto& l : m.laws)
         if (l.joint == joint) return &l;
@@ -51,16 +35,10 @@ std::vector<std::string> paramsOf(const ModelSpec& m, const std::vector<std::str
     for (const auto& j : joints)
         for (const auto& l : m.laws) {
             if (l.joint != j) continue;
-            if (stiffness) {
-                const auto it = stiffnessParams().find(l.type);
-                if (it == stiffnessParams().end()) continue;
-                for (const auto& p : it->second)
-                    if (m.params.count(j + "." + p)) out.push_back(j + "." + p);
-            } else {
-                const auto it = dampingParam().find(l.type);
-                if (it != dampingParam().end() && m.params.count(j + "." + it->second))
-                    out.push_back(j + "." + it->second);
-            }
+            // Its table's stiffness parameters (all) or damping parameter.
+            const ParamRole role = stiffness ? ParamRole::stiffness : ParamRole::damping;
+            for (const auto& info : findJointLaw(l.type).params)
+                if (info.role == role && m.params.count(j + "." + info.name)) out.push_back(j + "." + info.name);
         }
     return out;
 }

@@ -25,12 +25,7 @@ std::string paramRangeProblem(const ModelSpec& m, const std::string& name, const
         if (l.joint != owner) continue;
         for (const auto& info : lawParamInfo(l.type)) {
             if (info.name != p) continue;
-            const double x = v.empty() ? 0 : v.front();
-            if ((p == "om_full" || p == "th_stop" || p == "thl_break" || p == "thu_break") && !(x > 0))
-                return "must be > 0 (" + info.meaning + ")";
-            if (p == "E" && !(x >= 0 && x <= 1)) return "must lie in [0, 1] (" + info.meaning + ")";
-            if (p == "e_lo" && x > 0) return "must be <= 0 (" + info.meaning + ")";
-            if (!lawParamMayBeNegative(p) && x < 0) return "must be >= 0 (" + info.meaning + ")";
+            if (const std::string bad = info.findProblem(v.empty() ? 0 : v.front()); !bad.empty()) return bad;
         }
     }
     for (const auto& j : m.elements6)

@@ -246,15 +246,7 @@ void readLawParams(const Tbl& t, const std::string& type, const std::string& joi
         if (all_required && out.count(joint + "." + info.name))
             t.fail(info.name, "'" + joint + "." + info.name + "' is already set by another law on joint " + joint);
         // Rates and angles that divide, and coefficients with a physical range.
-        if ((info.name == "om_full" || info.name == "th_stop" || info.name == "thl_break" ||
-             info.name == "thu_break") && !(p.scalar() > 0))
-            t.fail(info.name, "must be > 0 (" + info.meaning + ")");
-        if (info.name == "E" && !(p.scalar() >= 0 && p.scalar() <= 1))
-            t.fail(info.name, "must lie in [0, 1] (" + info.meaning + ")");
-        if (info.name == "e_lo" && p.scalar() > 0)
-            t.fail(info.name, "must be <= 0 (" + info.meaning + ")");
-        if (!lawParamMayBeNegative(info.name) && p.scalar() < 0)
-            t.fail(info.name, "must be >= 0 (" + info.meaning + ")");
+        if (const std::string bad = info.findProblem(p.scalar()); !bad.empty()) t.fail(info.name, bad);
         out[joint + "." + info.name] = p;
     }
 }
@@ -441,7 +433,7 @@ ModelSpec loadModel(const std::string& path) {
         ls.type = l.str("type");
         if (!jointNames.count(ls.joint)) l.fail("joint", "'" + ls.joint + "' names no joint");
         try {
-            lawParamInfo(ls.type);
+            findJointLaw(ls.type);
         } catch (const std::invalid_argument& e) {
             l.fail("type", e.what());
         }

@@ -44,77 +44,33 @@ struct Coordinate {
     int index = 0;
 };
 
-enum class LawKind { Atb, Nine, SpringDamper, Voigt };
-
-LawKind lawKind(const std::string& type) {
-    if (type == "atb_flexure") return LawKind::Atb;
-    if (type == "nine_parameter") return LawKind::Nine;
-    if (type == "spring_damper") return LawKind::SpringDamper;
-    if (type == "voigt_slip") return LawKind::Voigt;
-    lawParamInfo(type);  // throws: unknown type
-    return LawKind::Atb;
-}
-
 // One joint law acting on one coordinate.
 struct LawEntry {
     MobilizedBodyIndex mbx;
     int qi = 0;                 // coordinate index within mbx
-    std::string joint, type;
-    LawKind kind = LawKind::Atb;
+    std::string joint;
+    const JointLawInfo* law = nullptr;  // its table entry
     bool rotational = true;     // acts on a rotation (else a translation)
-    std::vector<Param> params;  // in lawParamInfo(type) order; missing = 0
+    std::vector<Param> params;  // in the table's order, looked up by name; missing: empty
     bool time_varying = false;
-    DiscreteVariableIndex anchorIx;  // nine_parameter only
+    DiscreteVariableIndex anchorIx;  // laws with history only
     // The coordinate's slots in the state's q and u (fixed from Model
     // stage on: pins and sliders have no quaternions).
     int qx = -1, ux = -1;
-    // The parameters of a law that does not vary in time, evaluated once.
-    AtbFlexureParams atb;
-    NineParams nine;
-    SpringDamperParams sd;
-    VoigtParams voigt;
+    LawValues values;  // a law that does not vary in time: evaluated once
+
+    // The parameter values at t, missing ones at the table's default.
+    LawValues evaluate(double t) const {
+        LawValues v(params.size());
+        for (size_t i = 0; i < params.size(); ++i)
+            v[i] = params[i].value.empty() ? law->params[i].default_value : params[i].at(t);
+        return v;
+    }
+    // The values at t: `scratch` holds them if they vary in time.
+    const LawValues& valuesAt(double t, LawValues& scratch) const {
+        return time_varying ? (scratch = evaluate(t)) : values;
+    }
 };
-
-AtbFlexureParams atbAt(const LawEntry& e, double t) {
-    auto v = [&](size_t i, double def) {
-        return e.params[i].value.empty() ? def : e.params[i].at(t);
-    };
-    AtbFlexureParams p;
-    p.k1 = v(0, 0); p.k2 = v(1, 0); p.k3 = v(2, 0); p.c = v(3, 0); p.f = v(4, 0);
-    p.om_full = v(5, 1.0); p.th_stop = v(6, 1e9); p.k_stop = v(7, 0); p.E = v(8, 0);
-    return p;
-}
-
-NineParams nineAt(const LawEntry& e, double t) {
-    auto v = [&](size_t i) { return e.params[i].at(t); };
-    NineParams p;
-    p.kl1 = v(0); p.kl2 = v(1); p.thl_break = v(2); p.ku1 = v(3); p.ku2 = v(4);
-    p.thu_break = v(5); p.thu_zero = v(6); p.kh = v(7); p.c = v(8);
-    return p;
-}
-
-SpringDamperParams sdAt(const LawEntry& e, double t) {
-    auto v = [&](size_t i, double def) {
-        return e.params[i].value.empty() ? def : e.params[i].at(t);
-    };
-    SpringDamperParams p;
-    p.k = v(0, 0); p.d = v(1, 0); p.th0 = v(2, 0);
-    p.e_lo = v(3, -1e9); p.e_hi = v(4, 1e9); p.k_stop = v(5, 0);
-    return p;
-}
-
-VoigtParams voigtAt(const LawEntry& e, double t) {
-    auto v = [&](size_t i) { return e.params[i].value.empty() ? 0.0 : e.params[i].at(t); };
-    VoigtParams p;
-    p.k1 = v(0); p.k2 = v(1); p.c1 = v(2); p.c2 = v(3);
-    return p;
-}
-
-// A law's parameters at t (once evaluated if constant in time).
-AtbFlexureParams atbOf(const LawEntry& e, double t) { return e.time_varying ? atbAt(e, t) : e.atb; }
-NineParams nineOf(const LawEntry& e, double t) { return e.time_varying ? nineAt(e, t) : e.nine; }
-SpringDamperParams sdOf(const LawEntry& e, double t) { return e.time_varying ? sdAt(e, t) : e.sd; }
-VoigtParams voigtOf(const LawEntry& e, double t) { return e.time_varying ? voigtAt(e, t) : e.voigt; }
 
 class JointLawForce : public Force::Custom::Implementation {
 public:
@@ -124,7 +80,7 @@ public:
     void realizeTopology(State& s) const override {
         sx_ = forces_.getMySubsystemIndex();
         for (auto& e : *entries_)
-            if (e.kind == LawKind::Nine)
+            if (e.law->has_history)
                 e.anchorIx = s.allocateAutoUpdateDiscreteVariable(sx_, Stage::Dynamics, new Value<Vec2>(Vec2(0)),
                                                                   Stage::Velocity);
     }
@@ -132,42 +88,28 @@ public:
     // Resistive torque tau of entry e (positive opposes positive q).
     // (Force along the slide for a translational law.)
     double calcTau(const State& s, const LawEntry& e, HysteresisAnchor* next) const {
-        const double th = s.getQ()[e.qx], om = s.getU()[e.ux], t = s.getTime();
-        switch (e.kind) {
-        case LawKind::Atb: return calcAtbFlexureTorque(atbOf(e, t), th, om);
-        case LawKind::SpringDamper: return calcSpringDamperTorque(sdOf(e, t), th, om);
-        case LawKind::Voigt: return calcVoigtForce(voigtOf(e, t), th, om);
-        case LawKind::Nine: break;
+        const double th = s.getQ()[e.qx], om = s.getU()[e.ux];
+        LawValues scratch;
+        const LawValues& v = e.valuesAt(s.getTime(), scratch);
+        HysteresisAnchor an;
+        if (e.law->has_history) {
+            // (The variable is a Value<Vec2>: allocated so in realizeTopology.)
+            const Vec2& a = static_cast<const Value<Vec2>&>(s.getDiscreteVariable(sx_, e.anchorIx)).get();
+            an = {a[0], a[1]};
+            if (next) *next = e.law->update_history(v, th, om, an);
         }
-        const NineParams p = nineOf(e, t);
-        // (The variable is a Value<Vec2>: allocated so in realizeTopology.)
-        const Vec2& a = static_cast<const Value<Vec2>&>(s.getDiscreteVariable(sx_, e.anchorIx)).get();
-        const HysteresisAnchor an{a[0], a[1]};
-        if (next) *next = updateNineAnchor(p, th, om, an);
-        return calcNineTorque(p, th, om, an);
+        return e.law->torque(v, th, om, an);
     }
 
     double calcElastic(const State& s, const LawEntry& e) const {
-        const double th = s.getQ()[e.qx], t = s.getTime();
-        switch (e.kind) {
-        case LawKind::Atb: return calcAtbFlexureElasticEnergy(atbOf(e, t), th);
-        case LawKind::SpringDamper: return calcSpringDamperElasticEnergy(sdOf(e, t), th);
-        case LawKind::Voigt: return calcVoigtElasticEnergy(voigtOf(e, t), th);
-        case LawKind::Nine: break;
-        }
-        return calcNineElasticEnergy(nineOf(e, t), th);
+        LawValues scratch;
+        return e.law->elastic_energy(e.valuesAt(s.getTime(), scratch), s.getQ()[e.qx]);
     }
 
     // The elastic (loading-curve) part of calcTau.
     double calcElasticTau(const State& s, const LawEntry& e) const {
-        const double th = s.getQ()[e.qx], t = s.getTime();
-        switch (e.kind) {
-        case LawKind::Atb: return calcAtbFlexureElasticTorque(atbOf(e, t), th);
-        case LawKind::SpringDamper: return calcSpringDamperElasticTorque(sdOf(e, t), th);
-        case LawKind::Voigt: return calcVoigtElasticForce(voigtOf(e, t), th);
-        case LawKind::Nine: break;
-        }
-        return calcNineLoading(nineOf(e, t), th);
+        LawValues scratch;
+        return e.law->elastic_torque(e.valuesAt(s.getTime(), scratch), s.getQ()[e.qx]);
     }
 
     void calcForce(const State& s, Vector_<SpatialVec>&, Vector_<Vec3>&,
@@ -176,7 +118,7 @@ public:
             HysteresisAnchor next;
             const double tau = calcTau(s, e, &next);
             mobilityForces[e.ux] -= tau;
-            if (e.kind == LawKind::Nine) {
+            if (e.law->has_history) {
                 static_cast<Value<Vec2>&>(s.updDiscreteVarUpdateValue(sx_, e.anchorIx)).upd() = Vec2(next.th, next.tau);
                 s.markDiscreteVarUpdateValueRealized(sx_, e.anchorIx);
             }
@@ -372,9 +314,8 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
     for (const auto& l : spec.laws) {
         LawEntry e;
         e.joint = l.joint;
-        e.type = l.type;
-        e.kind = lawKind(l.type);
-        const std::string coord = lawCoordinate(l.type);
+        e.law = &findJointLaw(l.type);
+        const std::string& coord = e.law->coordinate;
         e.rotational = coord == "rotation";
         const BodySpec* b = spec.bodyByJoint(l.joint);
         const bool kinds = b && (coord == "rotation" ? (b->joint == "pin" || b->joint == "pin_slider")
@@ -386,17 +327,12 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         if (it == m.coords.end()) continue;  // coordinate locked: the law has nothing to act on
         e.mbx = it->second.mbx;
         e.qi = it->second.index;
-        for (const auto& info : lawParamInfo(l.type)) {
+        for (const auto& info : e.law->params) {
             const auto pit = spec.params.find(l.joint + "." + info.name);
             e.params.push_back(pit == spec.params.end() ? Param{} : pit->second);
             if (pit != spec.params.end() && pit->second.of_time) e.time_varying = true;
         }
-        if (!e.time_varying) switch (e.kind) {  // constant: evaluated once
-            case LawKind::Atb: e.atb = atbAt(e, 0); break;
-            case LawKind::Nine: e.nine = nineAt(e, 0); break;
-            case LawKind::SpringDamper: e.sd = sdAt(e, 0); break;
-            case LawKind::Voigt: e.voigt = voigtAt(e, 0); break;
-            }
+        if (!e.time_varying) e.values = e.evaluate(0);  // constant: evaluated once
         m.laws.push_back(std::move(e));
     }
     if (!m.laws.empty()) {
@@ -434,7 +370,7 @@ std::vector<double> SimbodyModel::getHistory(const State& s) const {
     std::vector<double> h;
     const SubsystemIndex sx = impl_->forces.getMySubsystemIndex();
     for (const auto& e : impl_->laws)
-        if (e.kind == LawKind::Nine) {
+        if (e.law->has_history) {
             const Vec2& a = static_cast<const Value<Vec2>&>(s.getDiscreteVariable(sx, e.anchorIx)).get();
             h.push_back(a[0]);
             h.push_back(a[1]);
@@ -446,7 +382,7 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
     const SubsystemIndex sx = impl_->forces.getMySubsystemIndex();
     size_t k = 0;
     for (const auto& e : impl_->laws)
-        if (e.kind == LawKind::Nine) {
+        if (e.law->has_history) {
             static_cast<Value<Vec2>&>(s.updDiscreteVariable(sx, e.anchorIx)).upd() = Vec2(h.at(k), h.at(k + 1));
             k += 2;
         }

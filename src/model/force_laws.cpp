@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace neckval {
 namespace {
@@ -121,59 +124,195 @@ double calcVoigtElasticEnergy(const VoigtParams& p, double x) {
     return 0.5 * p.k1 * a * a + p.k2 * a * a * a / 3.0;
 }
 
-std::string lawCoordinate(const std::string& type) {
-    lawParamInfo(type);  // throws if unknown
-    return type == "voigt_slip" ? "translation" : "rotation";
+std::string LawParamInfo::findProblem(double x) const {
+    switch (bound) {
+    case ParamBound::positive:
+        if (!(x > 0)) return "must be > 0 (" + meaning + ")";
+        break;
+    case ParamBound::unit_interval:
+        if (!(x >= 0 && x <= 1)) return "must lie in [0, 1] (" + meaning + ")";
+        break;
+    case ParamBound::non_positive:
+        if (x > 0) return "must be <= 0 (" + meaning + ")";
+        break;
+    case ParamBound::non_negative:
+        if (x < 0) return "must be >= 0 (" + meaning + ")";
+        break;
+    case ParamBound::any: break;
+    }
+    return "";
 }
 
-bool lawParamMayBeNegative(const std::string& name) {
-    return name == "thu_zero" || name == "th0" || name == "e_lo";
+size_t JointLawInfo::findParamIndex(const std::string& name) const {
+    for (size_t i = 0; i < params.size(); ++i)
+        if (params[i].name == name) return i;
+    throw std::invalid_argument("joint law " + type + " has no parameter '" + name + "'");
 }
 
-const std::vector<LawParamInfo>& lawParamInfo(const std::string& type) {
-    static const std::vector<LawParamInfo> atb = {
-        {"k1", "N m/rad", "linear flexure spring coefficient", true},
-        {"k2", "N m/rad^2", "quadratic flexure spring coefficient", false},
-        {"k3", "N m/rad^3", "cubic flexure spring coefficient", false},
-        {"c", "N m s/rad", "viscous coefficient", true},
-        {"f", "N m", "Coulomb friction coefficient", false},
-        {"om_full", "rad/s", "full-friction angular velocity", false},
-        {"th_stop", "rad", "joint stop angle", false},
-        {"k_stop", "N m/rad", "joint stop stiffness beyond the stop", false},
-        {"E", "1", "energy dissipation coefficient (stop unloading)", false},
-    };
-    static const std::vector<LawParamInfo> nine = {
-        {"kl1", "N m/rad", "loading slope up to the break", true},
-        {"kl2", "N m/rad", "loading slope beyond the break", true},
-        {"thl_break", "rad", "loading break angle", true},
-        {"ku1", "N m/rad", "unloading slope up to the break", true},
-        {"ku2", "N m/rad", "unloading slope beyond the break", true},
-        {"thu_break", "rad", "unloading break angle", true},
-        {"thu_zero", "rad", "angle where the unloading curve has zero torque", true},
-        {"kh", "N m/rad", "hysteresis slope from loading to unloading", true},
-        {"c", "N m s/rad", "viscous damping", true},
-    };
-    static const std::vector<LawParamInfo> sd = {
-        {"k", "N m/rad", "rotational stiffness", true},
-        {"d", "N m s/rad", "rotational damping", true},
-        {"th0", "rad", "undeformed angle (the pin angle at which the spring is relaxed)", true},
-        {"e_lo", "rad", "lower end of the range, as deflection from th0 (<= 0)", false},
-        {"e_hi", "rad", "upper end of the range, as deflection from th0 (>= 0)", false},
-        {"k_stop", "N m/rad", "stiffness of the end-of-range stops", false},
-    };
-    static const std::vector<LawParamInfo> voigt = {
-        // "slip_" keeps them apart from a flexure law's k1, k2 on the same joint.
-        {"slip_k1", "N/m", "linear spring coefficient", true},
-        {"slip_k2", "N/m^2", "quadratic spring coefficient (k2 x|x|)", false},
-        {"slip_c1", "N s/m", "linear viscous coefficient", true},
-        {"slip_c2", "N s^2/m^2", "quadratic viscous coefficient (c2 v|v|)", false},
-    };
-    if (type == "atb_flexure") return atb;
-    if (type == "nine_parameter") return nine;
-    if (type == "spring_damper") return sd;
-    if (type == "voigt_slip") return voigt;
-    throw std::invalid_argument("unknown joint law type '" + type +
-                                "' (known: atb_flexure, nine_parameter, spring_damper, voigt_slip)");
+namespace {
+
+// One parameter bound to the field of the law's struct P that holds it; its
+// default is that field's value in a default P.
+template <class P>
+struct Field {
+    double P::*member;
+    const char *name, *si_unit, *meaning;
+    bool required;
+    ParamBound bound = ParamBound::non_negative;
+    ParamRole role = ParamRole::none;
+};
+
+using Bd = ParamBound;
+using Ro = ParamRole;
+
+template <class P>
+struct LawBuilder {
+    JointLawInfo info;
+    std::vector<double P::*> members;
+
+    LawBuilder(const char* type, const char* coordinate, const char* summary, const char* source,
+               const std::vector<Field<P>>& fields) {
+        info.type = type;
+        info.coordinate = coordinate;
+        info.summary = summary;
+        info.source = source;
+        const P defaults{};
+        for (const auto& f : fields) {
+            info.params.push_back({f.name, f.si_unit, f.meaning, f.required, defaults.*f.member, f.bound, f.role});
+            members.push_back(f.member);
+        }
+    }
+    std::function<P(const LawValues&)> unpacker() const {
+        return [m = members](const LawValues& v) {
+            P p;
+            for (size_t i = 0; i < m.size(); ++i) p.*m[i] = v.at(i);
+            return p;
+        };
+    }
+    // A law without history: torque(p, th, om), elastic energy and torque.
+    JointLawInfo make(double (*torque)(const P&, double, double), double (*energy)(const P&, double),
+                      double (*elastic)(const P&, double)) {
+        const auto u = unpacker();
+        info.torque = [u, torque](const LawValues& v, double th, double om, const HysteresisAnchor&) {
+            return torque(u(v), th, om);
+        };
+        info.elastic_energy = [u, energy](const LawValues& v, double th) { return energy(u(v), th); };
+        info.elastic_torque = [u, elastic](const LawValues& v, double th) { return elastic(u(v), th); };
+        return info;
+    }
+};
+
+std::vector<JointLawInfo> makeJointLawTable() {
+    std::vector<JointLawInfo> t;
+    t.push_back(LawBuilder<AtbFlexureParams>(
+                    "atb_flexure", "rotation", "ATB (CVS) flexure joint: cubic spring, viscous, Coulomb, joint stop",
+                    "seed 001",
+                    {{&AtbFlexureParams::k1, "k1", "N m/rad", "linear flexure spring coefficient", true, Bd::non_negative, Ro::stiffness},
+                     {&AtbFlexureParams::k2, "k2", "N m/rad^2", "quadratic flexure spring coefficient", false, Bd::non_negative, Ro::stiffness},
+                     {&AtbFlexureParams::k3, "k3", "N m/rad^3", "cubic flexure spring coefficient", false, Bd::non_negative, Ro::stiffness},
+                     {&AtbFlexureParams::c, "c", "N m s/rad", "viscous coefficient", true, Bd::non_negative, Ro::damping},
+                     {&AtbFlexureParams::f, "f", "N m", "Coulomb friction coefficient", false},
+                     {&AtbFlexureParams::om_full, "om_full", "rad/s", "full-friction angular velocity", false, Bd::positive},
+                     {&AtbFlexureParams::th_stop, "th_stop", "rad", "joint stop angle", false, Bd::positive},
+                     {&AtbFlexureParams::k_stop, "k_stop", "N m/rad", "joint stop stiffness beyond the stop", false},
+                     {&AtbFlexureParams::E, "E", "1", "energy dissipation coefficient (stop unloading)", false, Bd::unit_interval}})
+                    .make(calcAtbFlexureTorque, calcAtbFlexureElasticEnergy, calcAtbFlexureElasticTorque));
+
+    LawBuilder<NineParams> nine(
+        "nine_parameter", "rotation", "bilinear loading and unloading curves with a hysteresis slope, viscous",
+        "seed 003",
+        {{&NineParams::kl1, "kl1", "N m/rad", "loading slope up to the break", true, Bd::non_negative, Ro::stiffness},
+         {&NineParams::kl2, "kl2", "N m/rad", "loading slope beyond the break", true, Bd::non_negative, Ro::stiffness},
+         {&NineParams::thl_break, "thl_break", "rad", "loading break angle", true, Bd::positive},
+         {&NineParams::ku1, "ku1", "N m/rad", "unloading slope up to the break", true, Bd::non_negative, Ro::stiffness},
+         {&NineParams::ku2, "ku2", "N m/rad", "unloading slope beyond the break", true, Bd::non_negative, Ro::stiffness},
+         {&NineParams::thu_break, "thu_break", "rad", "unloading break angle", true, Bd::positive},
+         {&NineParams::thu_zero, "thu_zero", "rad", "angle where the unloading curve has zero torque", true, Bd::any},
+         {&NineParams::kh, "kh", "N m/rad", "hysteresis slope from loading to unloading", true, Bd::non_negative, Ro::stiffness},
+         {&NineParams::c, "c", "N m s/rad", "viscous damping", true, Bd::non_negative, Ro::damping}});
+    {
+        const auto u = nine.unpacker();
+        JointLawInfo& n = nine.info;
+        n.has_history = true;
+        n.torque = [u](const LawValues& v, double th, double om, const HysteresisAnchor& a) {
+            return calcNineTorque(u(v), th, om, a);
+        };
+        n.update_history = [u](const LawValues& v, double th, double om, const HysteresisAnchor& a) {
+            return updateNineAnchor(u(v), th, om, a);
+        };
+        n.elastic_energy = [u](const LawValues& v, double th) { return calcNineElasticEnergy(u(v), th); };
+        n.elastic_torque = [u](const LawValues& v, double th) { return calcNineLoading(u(v), th); };
+        t.push_back(n);
+    }
+
+    t.push_back(LawBuilder<SpringDamperParams>(
+                    "spring_damper", "rotation", "rotational spring-damper about an undeformed angle, range-of-motion stops",
+                    "seed 004",
+                    {{&SpringDamperParams::k, "k", "N m/rad", "rotational stiffness", true, Bd::non_negative, Ro::stiffness},
+                     {&SpringDamperParams::d, "d", "N m s/rad", "rotational damping", true, Bd::non_negative, Ro::damping},
+                     {&SpringDamperParams::th0, "th0", "rad",
+                      "undeformed angle (the pin angle at which the spring is relaxed)", true, Bd::any},
+                     {&SpringDamperParams::e_lo, "e_lo", "rad", "lower end of the range, as deflection from th0 (<= 0)",
+                      false, Bd::non_positive},
+                     {&SpringDamperParams::e_hi, "e_hi", "rad", "upper end of the range, as deflection from th0 (>= 0)", false},
+                     {&SpringDamperParams::k_stop, "k_stop", "N m/rad", "stiffness of the end-of-range stops", false}})
+                    .make(calcSpringDamperTorque, calcSpringDamperElasticEnergy, calcSpringDamperElasticTorque));
+
+    // "slip_" keeps them apart from a flexure law's k1, k2 on the same joint.
+    t.push_back(LawBuilder<VoigtParams>(
+                    "voigt_slip", "translation", "Voigt spring-damper along a slip joint (ATB SPDAMP)", "seed 000",
+                    {{&VoigtParams::k1, "slip_k1", "N/m", "linear spring coefficient", true, Bd::non_negative, Ro::stiffness},
+                     {&VoigtParams::k2, "slip_k2", "N/m^2", "quadratic spring coefficient (k2 x|x|)", false,
+                      Bd::non_negative, Ro::stiffness},
+                     {&VoigtParams::c1, "slip_c1", "N s/m", "linear viscous coefficient", true, Bd::non_negative, Ro::damping},
+                     {&VoigtParams::c2, "slip_c2", "N s^2/m^2", "quadratic viscous coefficient (c2 v|v|)", false}})
+                    .make(calcVoigtForce, calcVoigtElasticEnergy, calcVoigtElasticForce));
+    return t;
+}
+
+const char* boundText(ParamBound b) {
+    switch (b) {
+    case ParamBound::positive: return "> 0";
+    case ParamBound::unit_interval: return "0..1";
+    case ParamBound::non_positive: return "<= 0";
+    case ParamBound::non_negative: return ">= 0";
+    case ParamBound::any: return "any";
+    }
+    return "";
+}
+
+}  // namespace
+
+const std::vector<JointLawInfo>& getJointLawTable() {
+    static const std::vector<JointLawInfo> t = makeJointLawTable();
+    return t;
+}
+
+const JointLawInfo& findJointLaw(const std::string& type) {
+    std::string known;
+    for (const auto& l : getJointLawTable()) {
+        if (l.type == type) return l;
+        known += (known.empty() ? "" : ", ") + l.type;
+    }
+    throw std::invalid_argument("unknown joint law type '" + type + "' (known: " + known + ")");
+}
+
+std::string formatJointLawTable() {
+    std::ostringstream os;
+    os << "| type | coordinate | what it models | parameter | SI unit | meaning | required | default | range | role |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& l : getJointLawTable())
+        for (size_t i = 0; i < l.params.size(); ++i) {
+            const LawParamInfo& p = l.params[i];
+            if (i == 0) os << "| `" << l.type << "` | " << l.coordinate << " | " << l.summary << " (" << l.source << ") ";
+            else os << "| | | ";
+            os << "| `" << p.name << "` | " << p.si_unit << " | " << p.meaning << " | " << (p.required ? "yes" : "no")
+               << " | " << (p.required ? std::string("") : fmt::format("{:g}", p.default_value)) << " | "
+               << boundText(p.bound) << " | "
+               << (p.role == ParamRole::stiffness ? "stiffness" : p.role == ParamRole::damping ? "damping" : "")
+               << " |\n";
+        }
+    return os.str();
 }
 
 }  // namespace neckval

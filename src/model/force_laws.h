@@ -6,6 +6,7 @@
 // when it opposes positive theta. The joint applies -tau to the child body
 // about the joint axis (and +tau to the parent).
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -101,13 +102,52 @@ double calcVoigtForce(const VoigtParams& p, double x, double v);
 double calcVoigtElasticForce(const VoigtParams& p, double x);
 double calcVoigtElasticEnergy(const VoigtParams& p, double x);
 
-// The parameter names (as in case and model files) and SI units of each law.
-struct LawParamInfo { std::string name, si_unit, meaning; bool required; };
-const std::vector<LawParamInfo>& lawParamInfo(const std::string& type);  // throws if unknown
-// The coordinate a law acts on: "rotation" (torque about the pin) or
-// "translation" (force along the slide).
-std::string lawCoordinate(const std::string& type);
-// Parameters that may be negative (offsets and lower stops).
-bool lawParamMayBeNegative(const std::string& name);
+// ---- The joint-law table ---------------------------------------------
+// One entry per law: what the loader validates, the builder applies, the
+// diagnosis scales and docs/case-format.md lists. Adding a law is one entry
+// in jointLawTable() (force_laws.cpp), its functions above and a test.
+
+// A parameter's admissible range (checked at load and on every --set).
+enum class ParamBound { non_negative, positive, unit_interval, non_positive, any };
+// What a parameter is to the diagnosis: the stiffness effects scale every
+// `stiffness` parameter, the damping effects the one `damping` parameter.
+enum class ParamRole { none, stiffness, damping };
+
+struct LawParamInfo {
+    std::string name, si_unit, meaning;  // name as in case and model files
+    bool required = false;               // in a model file's [[law]]
+    double default_value = 0;            // when absent (not required)
+    ParamBound bound = ParamBound::non_negative;
+    ParamRole role = ParamRole::none;
+    bool mayBeNegative() const { return bound == ParamBound::any || bound == ParamBound::non_positive; }
+    // "" if x lies in the bound, else e.g. "must be > 0 (joint stop angle)".
+    std::string findProblem(double x) const;
+};
+
+// A law's parameter values in its table's order (absent ones at their
+// default). The functions below take them so; the table binds each name to
+// the field of the law's parameter struct, so nothing matches by position.
+using LawValues = std::vector<double>;
+
+struct JointLawInfo {
+    std::string type;        // as in [[law]] type
+    std::string coordinate;  // "rotation" (torque about a pin) or "translation" (force along a slide)
+    std::string summary, source;
+    std::vector<LawParamInfo> params;
+    bool has_history = false;  // keeps a hysteresis anchor (a discrete state variable)
+    // The resistive torque (force); `a` the anchor (laws with history).
+    std::function<double(const LawValues&, double th, double om, const HysteresisAnchor& a)> torque;
+    // The anchor after a step ending at (th, om) (laws with history only).
+    std::function<HysteresisAnchor(const LawValues&, double th, double om, const HysteresisAnchor& a)> update_history;
+    // The elastic (loading) energy and its derivative, for the energy balance.
+    std::function<double(const LawValues&, double th)> elastic_energy, elastic_torque;
+    size_t findParamIndex(const std::string& name) const;  // throws if the law has none
+};
+
+const std::vector<JointLawInfo>& getJointLawTable();
+const JointLawInfo& findJointLaw(const std::string& type);  // throws invalid_argument, naming the known types
+inline const std::vector<LawParamInfo>& lawParamInfo(const std::string& type) { return findJointLaw(type).params; }
+// The table as markdown, for docs/case-format.md (tests/model/test_law_table checks the docs).
+std::string formatJointLawTable();
 
 }  // namespace neckval
