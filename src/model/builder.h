@@ -8,10 +8,10 @@
 // is driven by a BaseDrive through a Motion::Custom (its q, qdot and qddot
 // come from the pulse). Joint laws (model/force_laws.h) act as mobility
 // forces on their coordinate (rotation or translation) through one
-// Force::Custom; one builder function per joint kind and one branch per
-// law type keep new kinds local. The 9-parameter law keeps
-// its hysteresis anchor in an auto-update discrete variable, updated at the
-// end of every step. Gravity is a Force::Gravity with the model's vector.
+// Force::Custom, which calls each law's functions from its entry in the
+// joint-law table (getJointLawTable()): a new law needs no change here. A
+// law with history (the 9-parameter law) keeps its hysteresis anchor in an
+// auto-update discrete variable, updated at the end of every step. Gravity is a Force::Gravity with the model's vector.
 //
 // Thread safety: one SimbodyModel per thread. Simbody's system caches are
 // not safe to share; build one per worker.

@@ -74,8 +74,7 @@ struct BodySpec {
 
 struct JointLawSpec {
     std::string joint;  // joint_name of a body
-    std::string type;   // see lawParamInfo(): atb_flexure, nine_parameter,
-                        // spring_damper (rotational); voigt_slip (translational)
+    std::string type;   // an entry of getJointLawTable() (model/force_laws.h)
     // Parameters under "<joint>.<name>", the list fixed by the type.
 };
 
