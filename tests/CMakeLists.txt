@@ -8,6 +8,7 @@ function(neckval_add_test name)
   cmake_parse_arguments(A "" "" "LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${A_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest_main neckval_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE
     NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     NECKVAL_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -298,6 +298,11 @@ const JointLawInfo& findJointLaw(const std::string& type) {
 }
 
 std::string formatJointLawTable() {
+    // A '|' inside a cell would end it.
+    auto cell = [](std::string s) {
+        for (size_t i = 0; (i = s.find('|', i)) != std::string::npos; i += 2) s.insert(i, "\\");
+        return s;
+    };
     std::ostringstream os;
     os << "| type | coordinate | what it models | parameter | SI unit | meaning | required | default | range | role |\n"
           "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -306,7 +311,7 @@ std::string formatJointLawTable() {
             const LawParamInfo& p = l.params[i];
             if (i == 0) os << "| `" << l.type << "` | " << l.coordinate << " | " << l.summary << " (" << l.source << ") ";
             else os << "| | | ";
-            os << "| `" << p.name << "` | " << p.si_unit << " | " << p.meaning << " | " << (p.required ? "yes" : "no")
+            os << "| `" << p.name << "` | " << p.si_unit << " | " << cell(p.meaning) << " | " << (p.required ? "yes" : "no")
                << " | " << (p.required ? std::string("") : fmt::format("{:g}", p.default_value)) << " | "
                << boundText(p.bound) << " | "
                << (p.role == ParamRole::stiffness ? "stiffness" : p.role == ParamRole::damping ? "damping" : "")

@@ -2,30 +2,13 @@
 // struct, bounds, roles, and docs/case-format.md generated from it.
 #include <gtest/gtest.h>
 
-#include <filesystem>
-#include <fstream>
 #include <set>
-#include <sstream>
 
+#include "common/generated_docs.h"
 #include "model/force_laws.h"
 
 namespace neckval {
 namespace {
-
-std::string readFile(const std::string& path) {
-    std::ifstream f(path);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-// The text between "<!-- BEGIN generated: what -->\n" and "<!-- END generated: what -->".
-std::string generatedBlock(const std::string& doc, const std::string& what) {
-    const std::string b = "<!-- BEGIN generated: " + what + " -->\n", e = "<!-- END generated: " + what + " -->";
-    const auto i = doc.find(b), j = doc.find(e);
-    if (i == std::string::npos || j == std::string::npos || j < i) return "(markers missing)";
-    return doc.substr(i + b.size(), j - i - b.size());
-}
 
 TEST(LawTable, EveryLawHasItsFunctionsAndUniqueParameterNames) {
     for (const auto& l : getJointLawTable()) {
@@ -73,15 +56,9 @@ TEST(LawTable, BoundsNameTheMeaning) {
 }
 
 TEST(LawTable, CaseFormatDocMatchesTheTable) {
-    const std::string doc = readFile(std::string(NECKVAL_SOURCE_DIR) + "/docs/case-format.md");
-    const std::string want = formatJointLawTable();
-    if (generatedBlock(doc, "joint laws") != want) {
-        const std::string out = std::string(NECKVAL_BINARY_DIR) + "/docs-generated";
-        std::filesystem::create_directories(out);
-        std::ofstream(out + "/joint-laws.md") << want;
-        ADD_FAILURE() << "docs/case-format.md's joint-law table differs from the law table; the current one is in "
-                      << out << "/joint-laws.md (paste it between the markers)";
-    }
+    EXPECT_EQ(testing::checkGeneratedBlock(std::string(NECKVAL_SOURCE_DIR) + "/docs/case-format.md", "joint laws",
+                                           formatJointLawTable()),
+              "");
 }
 
 }  // namespace
