@@ -124,6 +124,14 @@ double calcVoigtElasticEnergy(const VoigtParams& p, double x) {
     return 0.5 * p.k1 * a * a + p.k2 * a * a * a / 3.0;
 }
 
+double calcTorsionSpringElasticTorque(const TorsionSpringParams& p, double th) { return p.k * th; }
+
+double calcTorsionSpringTorque(const TorsionSpringParams& p, double th, double om) {
+    return calcTorsionSpringElasticTorque(p, th) + p.c * om;
+}
+
+double calcTorsionSpringElasticEnergy(const TorsionSpringParams& p, double th) { return 0.5 * p.k * th * th; }
+
 std::string LawParamInfo::findProblem(double x) const {
     switch (bound) {
     case ParamBound::positive:
@@ -267,6 +275,15 @@ std::vector<JointLawInfo> makeJointLawTable() {
                      {&VoigtParams::c1, "slip_c1", "N s/m", "linear viscous coefficient", true, Bd::non_negative, Ro::damping},
                      {&VoigtParams::c2, "slip_c2", "N s^2/m^2", "quadratic viscous coefficient (c2 v|v|)", false}})
                     .make(calcVoigtForce, calcVoigtElasticEnergy, calcVoigtElasticForce));
+
+    t.push_back(LawBuilder<TorsionSpringParams>(
+                    "linear_torsion_spring", "rotation", "linear torsion spring-damper about the zero angle",
+                    "textbook",
+                    {{&TorsionSpringParams::k, "torsion_k", "N m/rad", "torsional stiffness", true, Bd::non_negative,
+                      Ro::stiffness},
+                     {&TorsionSpringParams::c, "torsion_c", "N m s/rad", "torsional damping", false, Bd::non_negative,
+                      Ro::damping}})
+                    .make(calcTorsionSpringTorque, calcTorsionSpringElasticEnergy, calcTorsionSpringElasticTorque));
     return t;
 }
 

@@ -102,6 +102,18 @@ double calcVoigtForce(const VoigtParams& p, double x, double v);
 double calcVoigtElasticForce(const VoigtParams& p, double x);
 double calcVoigtElasticEnergy(const VoigtParams& p, double x);
 
+// Linear torsion spring-damper about the pin's zero angle:
+//   tau = k th + c om
+// the smallest rotational law: a pendulum with it has the closed-form period
+// 2 pi sqrt(I / k), which docs/extending.md's inline test model checks.
+// Limits: no offset angle, no stops (spring_damper has both).
+struct TorsionSpringParams {
+    double k = 0, c = 0;  // N m/rad, N m s/rad
+};
+double calcTorsionSpringTorque(const TorsionSpringParams& p, double th, double om);
+double calcTorsionSpringElasticTorque(const TorsionSpringParams& p, double th);
+double calcTorsionSpringElasticEnergy(const TorsionSpringParams& p, double th);
+
 // ---- The joint-law table ---------------------------------------------
 // One entry per law: what the loader validates, the builder applies, the
 // diagnosis scales and docs/case-format.md lists. Adding a law is one entry

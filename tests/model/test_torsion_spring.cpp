@@ -1,0 +1,100 @@
+// linear_torsion_spring, in a model written inline: a rigid bob on a pin,
+// no gravity, released from 0.1 rad. The pin's moment of inertia is
+// I = Izz + m d^2 = 0.01 + 2 * 0.5^2 = 0.51 kg m^2 and k = 51 N m/rad, so
+// undamped th(t) = 0.1 cos(w t), w = sqrt(k / I) = 10 rad/s; with damping c,
+// th(t) = 0.1 exp(-s t) (cos(wd t) + s/wd sin(wd t)), s = c / (2 I),
+// wd = sqrt(w^2 - s^2). The closed forms are not the builder's path.
+// Project headers first: glibc <signal.h> defines the macro si_value.
+#include "io/spec_io.h"
+#include "model/builder.h"
+#include "model/drive.h"
+
+#include <gtest/gtest.h>
+
+#include <Simbody.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace neckval {
+namespace {
+
+// One pin body, every value "assumed" (a test model).
+std::string pinBody(const std::string& name, const std::string& parent, const std::string& joint, double mass,
+                    double com_x, double izz, double q0) {
+    auto q = [](const std::string& v, const char* unit) {
+        return "{ value = " + v + ", unit = \"" + unit + "\", kind = \"assumed\", source = \"test\" }\n";
+    };
+    const std::string zero3 = "[0, 0, 0]";
+    return "[[body]]\nname = \"" + name + "\"\nparent = \"" + parent + "\"\njoint = \"pin\"\njoint_name = \"" + joint +
+           "\"\nmass = " + q(std::to_string(mass), "kg") + "com = " + q("[" + std::to_string(com_x) + ", 0, 0]", "m") +
+           "inertia = " + q(std::to_string(izz), "kg m^2") + "p_parent = " + q(zero3, "m") + "p_child = " + q(zero3, "m") +
+           "q0 = " + q(std::to_string(q0), "rad");
+}
+
+std::string bobModel(double c) {
+    return R"([model]
+id = "torsion-bob"
+title = "a bob on a linear torsion spring"
+frame = "planar, rotation about z"
+gravity = { value = [0, 0, 0], unit = "m/s^2", kind = "assumed", source = "none: the spring alone" }
+)" + pinBody("base", "ground", "B", 1, 0, 1, 0) +
+           pinBody("bob", "base", "J", 2, 0.5, 0.01, 0.1) + R"(
+[[law]]
+joint = "J"
+type = "linear_torsion_spring"
+torsion_k = { value = 51, unit = "N m/rad", kind = "assumed", source = "test" }
+torsion_c = { value = )" + std::to_string(c) + R"(, unit = "N m s/rad", kind = "assumed", source = "test" }
+)";
+}
+
+// The bob's pin angle at each of `times`, integrated at accuracy 1e-10.
+std::vector<double> swing(double c, const std::vector<double>& times) {
+    const std::string path = (std::filesystem::temp_directory_path() / "neckval_torsion_bob.toml").string();
+    std::ofstream(path) << bobModel(c);
+    const ModelSpec spec = loadModel(path);
+    std::filesystem::remove(path);
+    const BaseDrive still({0.0, 2.0}, {0.0, 0.0}, 1.0, 0.0, 1.0, 0.0);  // the base does not move
+    SimbodyModel model(spec, still);
+    SimTK::RungeKuttaMersonIntegrator integ(model.getSystem());
+    integ.setAccuracy(1e-10);
+    integ.initialize(model.makeInitialState());
+    ChannelSpec ch;
+    ch.name = "bob_angle";
+    ch.quantity = "joint_angle";
+    ch.joint = "J";
+    std::vector<double> out;
+    for (double t : times) {
+        // stepTo may return early (the first call returns at t = 0).
+        for (int tries = 0; integ.getTime() < t - 1e-14 && tries < 10; ++tries) integ.stepTo(t);
+        EXPECT_NEAR(integ.getTime(), t, 1e-14);
+        out.push_back(model.calcChannel(integ.getState(), ch));
+    }
+    return out;
+}
+
+const double kI = 0.51, kK = 51.0, kW = std::sqrt(kK / kI);
+
+TEST(TorsionSpring, UndampedPeriodIsTwoPiSqrtIOverK) {
+    const double T = 2 * M_PI / kW;
+    const auto th = swing(0.0, {T / 4, T / 2, T});
+    // 1e-6 rad: the integrator at 1e-10 keeps the phase error far below;
+    // a wrong inertia or stiffness by 1 % shifts th(T/2) by ~3e-3 rad.
+    EXPECT_NEAR(th[0], 0.0, 1e-6);
+    EXPECT_NEAR(th[1], -0.1, 1e-6);
+    EXPECT_NEAR(th[2], 0.1, 1e-6);
+}
+
+TEST(TorsionSpring, DampingDecaysAsTheClosedForm) {
+    const double c = 2.04, s = c / (2 * kI), wd = std::sqrt(kW * kW - s * s);  // s = 2 /s, 20 % of w
+    for (double t : {0.1, 0.3, 0.5}) {
+        const double want = 0.1 * std::exp(-s * t) * (std::cos(wd * t) + s / wd * std::sin(wd * t));
+        // Same 1e-6 rad; a damping of the wrong sign grows instead of decaying.
+        EXPECT_NEAR(swing(c, {t})[0], want, 1e-6) << "t = " << t;
+    }
+}
+
+}  // namespace
+}  // namespace neckval
