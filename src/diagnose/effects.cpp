@@ -328,11 +328,7 @@ EffectedModel applyEffect(const std::string& id, const std::vector<double>& v, c
         out.time_shift = v.at(0) * 1e-3;
     } else if (id == "gravity_offset") {
         for (auto& c : out.channels)
-            if (c.quantity == "point_acceleration") {
-                const auto bar = c.component.find('|');
-                const std::string meas = c.component.substr(bar + 1);
-                c.component = c.component.substr(0, bar) + "|" + (meas == "accelerometer" ? "kinematic" : "accelerometer");
-            }
+            if (c.quantity == "point_acceleration") c.measure = c.measure == "accelerometer" ? "kinematic" : "accelerometer";
     } else if (id == "axial_compliance") {
         out.variant = cs.diagnosis.structural_axial;
         m = cs.modelFor(out.variant);

@@ -12,6 +12,7 @@
 #include "io/csv.h"
 #include "io/param_range.h"
 #include "io/units.h"
+#include "model/channel_quantities.h"
 #include "model/force_laws.h"
 #include "model/spatial_laws.h"
 
@@ -449,50 +450,44 @@ namespace {
 ChannelSpec readChannel(const Tbl& c) {
     c.allowOnly({"name", "quantity", "unit", "body", "relative_to", "point", "joint",
                  "component", "sign", "compare", "convention", "measure"});
-    static const std::map<std::string, std::string> kQuantitySi = {
-        {"relative_angle", "rad"},      {"body_angle", "rad"},
-        {"joint_angle", "rad"},         {"joint_moment", "N m"},
-        {"point_acceleration", "m/s^2"}, {"chordal_displacement", "m"},
-        {"angular_velocity", "rad/s"},  {"angular_acceleration", "rad/s^2"},
-        {"input_acceleration", "m/s^2"}, {"input_velocity", "m/s"},
-        {"joint_slide", "m"},           {"joint_force", "N"},
-        // seed 002's 3-D quantities, model/builder_spatial.h
-        {"angular_velocity_3d", "rad/s"}, {"angular_acceleration_3d", "rad/s^2"},
-        {"displacement_lab", "m"},      {"rotation_bryant", "rad"},
-        {"line_angle", "rad"},          {"line_lead_angle", "rad"},
-        {"element6_force", "N"},        {"element6_moment", "N m"}};
     ChannelSpec ch;
     ch.name = c.str("name");
     ch.quantity = c.str("quantity");
-    const auto it = kQuantitySi.find(ch.quantity);
-    if (it == kQuantitySi.end()) {
-        std::string list;
-        for (const auto& [k, v] : kQuantitySi) list += (list.empty() ? "" : ", ") + k;
-        c.fail("quantity", "'" + ch.quantity + "'; expected one of: " + list);
-    }
-    ch.si_unit = it->second;
+    const ChannelQuantityInfo* q = findChannelQuantity(ch.quantity);
+    if (!q) c.fail("quantity", "'" + ch.quantity + "'; expected one of: " + listChannelQuantities());
+    ch.si_unit = q->si_unit;
     ch.unit = c.str("unit");
     try {
         parseUnitExpecting(ch.unit, ch.si_unit);
     } catch (const std::invalid_argument& e) {
         c.fail("unit", e.what());
     }
-    ch.body = c.str("body", false);
-    ch.relative_to = c.str("relative_to", false);
-    ch.point = c.str("point", false);
-    ch.joint = c.str("joint", false);
-    ch.component = c.str("component", false);
+    // The fields the quantity's table entry reads: required ones present,
+    // unused ones absent, component and measure from its lists.
+    auto field = [&](const char* key, FieldUse use) {
+        if (use == FieldUse::unused && c.has(key)) c.fail(key, "not used by quantity " + q->name);
+        return c.str(key, use == FieldUse::required);
+    };
+    auto choice = [&](const char* key, const std::vector<std::string>& allowed) {
+        if (allowed.empty()) return field(key, FieldUse::unused);
+        const std::string v = c.str(key);
+        for (const auto& a : allowed)
+            if (v == a) return v;
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        c.fail(key, "'" + v + "' for " + q->name + "; expected one of: " + list);
+        return v;
+    };
+    ch.body = field("body", q->body);
+    ch.relative_to = field("relative_to", q->relative_to);
+    ch.point = field("point", q->point);
+    ch.joint = field("joint", q->joint);
+    ch.component = choice("component", q->components);
+    ch.measure = choice("measure", q->measures);
     ch.sign = c.num("sign", false, 1.0);
     if (ch.sign != 1.0 && ch.sign != -1.0) c.fail("sign", "expected 1 or -1");
     ch.compare = c.boolean("compare", true);
     ch.convention = c.str("convention");
-    if (ch.quantity == "point_acceleration") {
-        const std::string meas = c.str("measure");
-        if (meas != "kinematic" && meas != "accelerometer")
-            c.fail("measure", "'" + meas + "'; expected kinematic (d2p/dt2, gravity excluded) or "
-                              "accelerometer (a - g, what a sensor reads)");
-        ch.component += "|" + meas;
-    }
     return ch;
 }
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "model/builder_spatial.h"
+#include "model/channel_quantities.h"
 #include "model/force_laws.h"
 
 namespace neckval {
@@ -389,16 +390,11 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
 }
 
 int SimbodyModel::findChannelLevel(const ChannelSpec& ch) const {
-    const std::string& q = ch.quantity;
-    if (spatial::SpatialParts::handles(q)) return spatial::SpatialParts::level(q);
-    if (q == "point_acceleration" || q == "angular_acceleration") return 2;
-    if (q == "angular_velocity") return 1;
     // The laws read q, u, t and their history straight from the state; the
-    // input only t: no realization needed.
-    if (q == "joint_moment" || q == "joint_force" || q == "joint_angle" || q == "joint_slide" ||
-        q == "input_acceleration" || q == "input_velocity")
-        return -1;
-    return 0;
+    // input only t: their table stage is -1 (no realization needed).
+    const ChannelQuantityInfo* q = findChannelQuantity(ch.quantity);
+    if (!q) throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + ch.quantity + "'");
+    return q->stage;
 }
 
 void SimbodyModel::recordInitialPositions(const State& s) {
@@ -418,7 +414,8 @@ void SimbodyModel::recordInitialPositions(const State& s) {
 PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
     Prepared p;
     const std::string& q = ch.quantity;
-    if (spatial::SpatialParts::handles(q)) return p;
+    const ChannelQuantityInfo* info = findChannelQuantity(q);
+    if (info && info->spatial) return p;  // spatial->calcChannel computes it
     auto ix = [&](const std::string& body) { return mob(body).getMobilizedBodyIndex(); };
     if (q == "relative_angle" || q == "body_angle") {
         p.kind = q == "body_angle" ? Prepared::BodyAngle : Prepared::RelativeAngle;
@@ -449,9 +446,8 @@ PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
         if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
     } else if (q == "point_acceleration") {
         p.kind = Prepared::PointAcceleration;
-        const auto bar = ch.component.find('|');
-        const std::string comp = ch.component.substr(0, bar);
-        p.accelerometer = ch.component.substr(bar + 1) == "accelerometer";
+        const std::string& comp = ch.component;
+        p.accelerometer = ch.measure == "accelerometer";
         p.body = ix(ch.body);
         p.station = station(ch.body, ch.point);
         if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);

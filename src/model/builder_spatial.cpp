@@ -208,18 +208,6 @@ void SpatialParts::initialize(const MultibodySystem& system) {
     }
 }
 
-bool SpatialParts::handles(const std::string& q) {
-    return q == "angular_velocity_3d" || q == "angular_acceleration_3d" || q == "displacement_lab" ||
-           q == "rotation_bryant" || q == "line_angle" || q == "line_lead_angle" || q == "element6_force" ||
-           q == "element6_moment";
-}
-
-int SpatialParts::level(const std::string& q) {
-    if (q == "angular_acceleration_3d") return 2;
-    if (q == "angular_velocity_3d" || q == "element6_force" || q == "element6_moment") return 1;
-    return 0;
-}
-
 Vec6d SpatialParts::calcElementDeformation(const State& s, const std::string& joint) const {
     return d_->deformation(s, d_->element(joint));
 }

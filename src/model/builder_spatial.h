@@ -59,12 +59,8 @@ public:
     // channels are measured from, taken in the default (rest) state.
     void initialize(const SimTK::MultibodySystem& system);
 
-    // Channel quantities handled here (see docs in builder_spatial.cpp):
-    // angular_velocity_3d, angular_acceleration_3d, displacement_lab,
-    // rotation_bryant, line_angle, line_lead_angle, element6_force,
-    // element6_moment.
-    static bool handles(const std::string& quantity);
-    static int level(const std::string& quantity);  // 0 position, 1 velocity, 2 acceleration
+    // The channel quantities marked spatial in the channel-quantity table
+    // (model/channel_quantities.h; how each is computed: builder_spatial.cpp).
     double calcChannel(const SimTK::State& s, const ChannelSpec& ch) const;
 
     Vec6d calcElementDeformation(const SimTK::State& s, const std::string& joint) const;

@@ -127,8 +127,9 @@ struct InputSpec {
 struct ChannelSpec {
     std::string name, unit;  // display unit (e.g. "deg", "g", "in")
     std::string si_unit;
-    std::string quantity;    // see docs/case-format.md
+    std::string quantity;    // an entry of getChannelQuantityTable() (model/channel_quantities.h)
     std::string body, relative_to, point, joint, component;
+    std::string measure;     // point_acceleration: "kinematic" (also if empty) or "accelerometer"
     double sign = 1;
     bool compare = true;     // scored against the reference
     std::string convention;  // words: what positive means

@@ -3,3 +3,4 @@ neckval_add_test(test_spatial_laws test_spatial_laws.cpp LIBS neckval_model_spec
 neckval_add_test(test_vdt_namrl test_vdt_namrl.cpp LIBS neckval_sim neckval_io)
 neckval_add_test(test_law_table test_law_table.cpp LIBS neckval_model_spec)
 neckval_add_test(test_torsion_spring test_torsion_spring.cpp LIBS neckval_io neckval_model)
+neckval_add_test(test_channel_table test_channel_table.cpp LIBS neckval_io)
