@@ -1,6 +1,6 @@
-add_library(neckval_diagnose STATIC effects.cpp fit.cpp diagnose.cpp synthesize.cpp)
+add_library(neckval_diagnose STATIC effects.cpp fit.cpp diagnose.cpp synthesize.cpp diagnosis_page.cpp)
 find_package(Eigen3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
-target_link_libraries(neckval_diagnose PUBLIC neckval_pipeline neckval_model nlohmann_json::nlohmann_json
-                      PRIVATE PkgConfig::NLOPT Eigen3::Eigen tomlplusplus::tomlplusplus neckval_warnings)
+target_link_libraries(neckval_diagnose PUBLIC neckval_pipeline neckval_model neckval_report nlohmann_json::nlohmann_json
+                      PRIVATE PkgConfig::NLOPT Eigen3::Eigen tomlplusplus::tomlplusplus fmt::fmt neckval_warnings)

@@ -6,3 +6,4 @@ neckval_add_test(test_stories test_stories.cpp LIBS neckval_diagnose)
 # 2-core machine (see the file); label slow: `ctest -LE slow` leaves it out.
 neckval_add_test(test_hidden_base_rotation test_hidden_base_rotation.cpp LIBS neckval_diagnose
                  PROPERTIES LABELS slow TIMEOUT 1800)
+neckval_add_test(test_diagnosis_page test_diagnosis_page.cpp LIBS neckval_diagnose)

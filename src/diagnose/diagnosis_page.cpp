@@ -1,0 +1,140 @@
+// The diagnosis page: DIR/diagnosis.html (verdict, scores before and after,
+// ranked models, residual tests, windows) and its before/after plots.
+#include "diagnose/diagnosis_page.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "io/atomic_file.h"
+#include "io/units.h"
+#include "report/report.h"
+
+namespace fs = std::filesystem;
+
+namespace neckval {
+namespace {
+
+std::string esc(const std::string& s) {
+    std::string o;
+    for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+    return o;
+}
+
+// A number of diagnosis.json, or "nan" where it holds null.
+std::string orNan(const nlohmann::json& v, const char* spec) {
+    return fmt::format(fmt::runtime(spec), v.is_null() ? NAN : v.get<double>());
+}
+
+}  // namespace
+
+void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nlohmann::json& j,
+                        const std::vector<double>& ref_t,
+                        const std::vector<std::pair<std::string, std::vector<double>>>& ref, const std::string& dir) {
+    fs::create_directories(dir);
+    std::ostringstream h;
+    h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis " << esc(cs.id)
+      << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
+         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}"
+         "img{width:520px;border:1px solid #ddd}</style></head><body>\n";
+    h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
+    h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
+      << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
+      << " simulations, " << fmt::format("{:.1f}", r.wall_seconds) << " s.</p>\n";
+    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (BIC weight " << fmt::format("{:.2f}", r.confidence) << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
+    h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
+      << "</th><th>gain</th></tr>";
+    for (size_t i = 0; i < r.score_before.size(); ++i) {
+        h << fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td></tr>", esc(r.score_before[i].first),
+                         r.score_before[i].second, r.score_after[i].second,
+                         r.score_after[i].second - r.score_before[i].second);
+    }
+    h << "</table>\n<h2>Ranked models</h2><table><tr><th>model</th><th>k</th><th>&Delta;BIC vs recalibrate</th><th>&Delta;AICc</th>"
+         "<th>BIC weight</th><th>fitted parameters (95 % interval)</th><th>cause</th></tr>";
+    for (const auto& c : j["ranked_models"]) {
+        std::string ps;
+        for (const auto& p : c["parameters"]) {
+            if (p["value"].is_null()) continue;
+            ps += fmt::format("{} = {:.4g}", p["name"].get<std::string>(), p["value"].get<double>());
+            if (!p["se"].is_null())
+                ps += fmt::format(" ({:.4g} .. {:.4g})", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
+            ps += " " + p["unit"].get<std::string>() + "<br>";
+        }
+        h << fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", c["id"].get<std::string>(),
+                         c["k"].get<int>(), orNan(c["delta_bic_vs_recalibrate"], "{:.1f}"),
+                         orNan(c["delta_aicc_vs_recalibrate"], "{:.1f}"), orNan(c["bic_weight"], "{:.3f}"))
+          << "<td>" << ps << "</td><td>" << esc(c["cause"].get<std::string>()) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    if (!r.skipped.empty()) {
+        h << "<p>Not applicable here: ";
+        for (const auto& s : r.skipped) h << esc(s) << "; ";
+        h << "</p>\n";
+    }
+    if (!j["mimicked_by_recalibration"].empty()) {
+        h << "<p>Not fitted, because a recalibration reproduces them on the compared channels (the data cannot tell "
+             "them apart; at each effect's typical size, the part of its change no refit of the free parameters "
+             "absorbs): ";
+        for (const auto& m : j["mimicked_by_recalibration"]) {
+            const double left = m["unexplained_fraction"].is_null() ? NAN : 100 * m["unexplained_fraction"].get<double>();
+            h << fmt::format("{} ({:.2g} % left); ", m["effect"].get<std::string>(), left);
+        }
+        h << "</p>\n";
+    }
+    h << "<h2>Where the simulation is wrong</h2><table><tr><th>channel</th><th>model</th><th>residual RMS per phase</th>"
+         "<th>white (Ljung-Box Q &lt; crit)</th><th>max corr. with input</th></tr>";
+    for (const auto& s : j["residuals"]) {
+        std::string ph;
+        for (size_t i = 0; i < s["phase_rms"].size(); ++i) {
+            ph += fmt::format("{:.0f}-{:.0f} ms: {:.3g}; ", s["phase_edges_ms"][i].get<double>(),
+                              s["phase_edges_ms"][i + 1].get<double>(), s["phase_rms"][i].get<double>());
+        }
+        h << fmt::format("<tr><td>{}</td><td>{}</td><td>{} {}</td><td>{} (Q {:.1f}, crit {:.1f})</td><td>{:.2f} at {:.1f} ms</td></tr>",
+                         s["channel"].get<std::string>(), s["model"].get<std::string>(), ph, s["unit"].get<std::string>(),
+                         s["white"].get<bool>() ? "yes" : "no", s["ljung_box_q"].get<double>(),
+                         s["ljung_box_crit_5pct"].get<double>(), s["max_xcorr_with_input"].get<double>(),
+                         s["xcorr_lag_ms"].get<double>());
+    }
+    h << "</table>\n";
+    if (!r.windows.empty()) {
+        h << "<h2>Free parameters re-estimated in windows</h2><table><tr><th>window [ms]</th>";
+        for (const auto& c : r.candidates)
+            if (c.id == "recalibrate")
+                for (const auto& n : c.fit.names) h << "<th>" << esc(n) << "</th>";
+        h << "</tr>";
+        for (const auto& w : r.windows) {
+            h << fmt::format("<tr><td>{:.0f} - {:.0f}</td>", w.t0 * 1e3, w.t1 * 1e3);
+            for (size_t i = 0; i < w.x.size(); ++i) h << fmt::format("<td>{:.4g} &plusmn; {:.2g}</td>", w.x[i], w.se[i]);
+            h << "</tr>";
+        }
+        h << fmt::format("</table><p>Constancy: chi-square {:.1f} against {:.1f} (5 %): {}.", r.constancy_chi2,
+                         r.constancy_crit, r.constant ? "constant" : "NOT constant");
+        if (std::isfinite(r.window_breakpoint_ms))
+            h << fmt::format(" The windows depart from the first at {:.1f} ms.", r.window_breakpoint_ms);
+        if (std::isfinite(r.breakpoint_ms) && r.breakpoint_ms != r.window_breakpoint_ms)
+            h << fmt::format(" The named effect's onset: {:.1f} ms.", r.breakpoint_ms);
+        h << "</p>\n";
+    }
+    h << "<h2>Before and after</h2><p>";
+    for (const auto& name : r.target.channels) {
+        const ChannelSpec* ch = nullptr;
+        for (const auto& c : cs.channels)
+            if (c.name == name) ch = &c;
+        const double k = 1.0 / parseUnit(ch->unit).to_si;
+        std::vector<double> a, bb, rt = ref_t, ry;
+        for (double v : r.series_nominal.get(name).values) a.push_back(v * k);
+        for (double v : r.series_best.get(name).values) bb.push_back(v * k);
+        for (const auto& rc : ref)
+            if (rc.first == name)
+                for (double v : rc.second) ry.push_back(v * k);
+        plotChannel(dir, name, cs.id + ": " + name + " before and after", name + " [" + ch->unit + "]", r.series_nominal.t,
+                    {{"nominal", a}, {r.best_id, bb}}, &rt, &ry, r.reference_label, {});
+        h << "<a href=\"" << esc(name) << ".png\"><img src=\"" << esc(name) << ".png\" alt=\"" << esc(name) << "\"></a>";
+    }
+    h << "</p><p><a href=\"diagnosis.json\">diagnosis.json</a></p></body></html>\n";
+    writeFileAtomic((fs::path(dir) / "diagnosis.html").string(), h.str());
+}
+
+}  // namespace neckval

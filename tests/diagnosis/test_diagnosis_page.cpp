@@ -1,0 +1,59 @@
+// The diagnosis page, read back: the numbers it prints are the result's.
+// (A printf's return value streamed into the page once wrote "BIC weight
+// 40.88" for 0.88 and "421.0 s" for 21.0 s.)
+#include "diagnose/diagnosis_page.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace neckval {
+namespace {
+
+TEST(DiagnosisPage, PrintsTheResultsNumbers) {
+    DiagnosisResult r;
+    r.variant = "sim2";
+    r.reference_label = "test reference";
+    r.wall_seconds = 21.0;
+    r.confidence = 0.88;
+    r.verdict_text = "hysteresis";
+    r.threshold = 0.75;
+    r.threshold_source = "test";
+    r.best_id = "hysteresis";
+    r.score_before = {{"hn_moment", 0.612}};
+    r.score_after = {{"hn_moment", 0.934}};
+    CaseSpec cs;
+    cs.id = "page-test";
+    cs.title = "page test";
+    nlohmann::json j;
+    j["ranked_models"] = nlohmann::json::array(
+        {{{"id", "hysteresis"},
+          {"k", 3},
+          {"delta_bic_vs_recalibrate", -12.34},
+          {"delta_aicc_vs_recalibrate", nullptr},
+          {"bic_weight", 0.88},
+          {"cause", "energy lost"},
+          {"parameters", nlohmann::json::array({{{"name", "ratio"}, {"value", 0.7}, {"se", 0.01}, {"ci95", {0.68, 0.72}}, {"unit", "1"}}})}}});
+    j["mimicked_by_recalibration"] = nlohmann::json::array({{{"effect", "time_offset"}, {"unexplained_fraction", 0.031}}});
+    j["residuals"] = nlohmann::json::array();
+    const fs::path dir = fs::temp_directory_path() / ("neckval_diagnosis_page_" + std::to_string(::getpid()));
+    writeDiagnosisPage(r, cs, j, {}, {}, dir.string());
+    std::stringstream ss;
+    ss << std::ifstream(dir / "diagnosis.html").rdbuf();
+    const std::string page = ss.str();
+    fs::remove_all(dir);
+    EXPECT_NE(page.find("(BIC weight 0.88; threshold 0.75"), std::string::npos) << page;
+    EXPECT_NE(page.find(" simulations, 21.0 s.</p>"), std::string::npos) << page;
+    EXPECT_NE(page.find("<td>hn_moment</td><td>0.612</td><td>0.934</td><td>+0.322</td>"), std::string::npos) << page;
+    EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td>"), std::string::npos) << page;
+    EXPECT_NE(page.find("ratio = 0.7 (0.68 .. 0.72) 1<br>"), std::string::npos) << page;
+    EXPECT_NE(page.find("time_offset (3.1 % left); "), std::string::npos) << page;
+}
+
+}  // namespace
+}  // namespace neckval
