@@ -13,6 +13,7 @@
 
 #include "io/csv.h"
 #include "io/units.h"
+#include "score/compare.h"
 #include "score/iso18571.h"
 #include "score/metrics.h"
 #include "signal/resample.h"
@@ -68,11 +69,12 @@ void addCompareVerb(CLI::App& app) {
         const SampledSeries r = resampleUniform(ref.time(), refCol->values, t0, t1, step);
         const SampledSeries c = resampleUniform(cmp.time(), cmpCol->values, t0, t1, step);
 
-        const Iso18571Settings settings;
-        const Iso18571Result iso = calcIso18571(r.t, r.y, c.y, settings);
-        const SpragueGeers sg = calcSpragueGeers(r.t, r.y, c.y);
-        const double rms = calcRmsError(r.y, c.y);
-        const double nrms = calcNormalisedRms(r.y, c.y);
+        const Iso18571Settings settings;  // the defaults compareChannel scores with
+        const ChannelComparison cmpScore = compareChannel(r.t, r.y, c.y, CompareSettings{});
+        const Iso18571Result& iso = cmpScore.iso;
+        const SpragueGeers& sg = cmpScore.sprague_geers;
+        const double rms = cmpScore.rms_error;
+        const double nrms = cmpScore.normalised_rms;
         const PeakComparison peaks = comparePeaks(r.t, r.y, c.y);
 
         nlohmann::json out;

@@ -18,6 +18,8 @@
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "report/report.h"
+#include "pipeline/run_case.h"
+#include "score/compare.h"
 #include "score/iso18571.h"
 #include "signal/resample.h"
 
@@ -136,16 +138,13 @@ void addDiagnoseVerbs(CLI::App& app) {
                 int n = 0;
                 for (const auto& name : r.target.channels) {
                     if (!run.has(name)) continue;
-                    std::vector<double> grid, a, b;
-                    for (size_t k = 0; k < r.series_nominal.t.size(); ++k) {
-                        const double t = r.series_nominal.t[k];
-                        if (t < r.target.t.front() - 1e-12 || t > std::min(r.target.t.back(), run.time().back()) + 1e-12) continue;
-                        grid.push_back(t);
-                        a.push_back(r.series_nominal.get(name).values[k]);
-                        b.push_back(r.series_best.get(name).values[k]);
-                    }
-                    const auto y = interpLinear(run.time(), run.column(name).values, grid);
-                    const double ra = calcIso18571(grid, y, a).total, rb = calcIso18571(grid, y, b).total;
+                    // Scored as the run scores (pipeline/run_case.h scoreSeriesChannel).
+                    const double t1 = std::min(r.target.t.back(), run.time().back());
+                    const auto scoreOf = [&](const Series& s) {
+                        return scoreSeriesChannel(cs, s, name, run.time(), run.column(name).values, r.target.t.front(), t1)
+                            .iso.total;
+                    };
+                    const double ra = scoreOf(r.series_nominal), rb = scoreOf(r.series_best);
                     e["channels"][name] = {{"before", ra}, {"after", rb}};
                     before += ra;
                     after += rb;

@@ -9,6 +9,8 @@
 #include "io/parallel.h"
 #include "io/spec_io.h"
 #include "io/units.h"
+#include "pipeline/run_case.h"
+#include "score/compare.h"
 #include "score/iso18571.h"
 
 namespace neckval {
@@ -622,27 +624,17 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         addCost(pn.evaluations(), pn.integratorEvaluations(), pn.simulatedSeconds());
         addCost(pb.evaluations(), pb.integratorEvaluations(), pb.simulatedSeconds());
     }
+    // Scored as the run scores them (pipeline/run_case.h scoreSeriesChannel).
     for (size_t c = 0; c < nc; ++c) {
         const auto& name = T.channels[c];
-        std::vector<double> grid, ref, a, b;
-        for (size_t k = 0; k < R.series_nominal.t.size(); ++k) {
-            const double t = R.series_nominal.t[k];
-            if (t < T.t.front() - 1e-12 || t > T.t.back() + 1e-12) continue;
-            grid.push_back(t);
-            a.push_back(R.series_nominal.get(name).values[k]);
-            b.push_back(R.series_best.get(name).values[k]);
+        for (const auto& rc : ref_channels) {
+            if (rc.first != name) continue;
+            const auto isoOf = [&](const Series& s) {
+                return scoreSeriesChannel(cs, s, name, ref_t, rc.second, T.t.front(), T.t.back()).iso.total;
+            };
+            R.score_before.push_back({name, isoOf(R.series_nominal)});
+            R.score_after.push_back({name, isoOf(R.series_best)});
         }
-        // reference on the full grid
-        for (const auto& rc : ref_channels)
-            if (rc.first == name) {
-                for (double t : grid) {
-                    const auto it = std::upper_bound(ref_t.begin(), ref_t.end(), t);
-                    const size_t i = std::clamp<size_t>(static_cast<size_t>(it - ref_t.begin()), 1, ref_t.size() - 1);
-                    ref.push_back(rc.second[i - 1] + (t - ref_t[i - 1]) / (ref_t[i] - ref_t[i - 1]) * (rc.second[i] - rc.second[i - 1]));
-                }
-            }
-        R.score_before.push_back({name, calcIso18571(grid, ref, a).total});
-        R.score_after.push_back({name, calcIso18571(grid, ref, b).total});
     }
     for (const auto& c : R.candidates) addCost(c.fit.evaluations, c.fit.integrator_evaluations, c.fit.simulated_seconds);
     R.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -16,6 +16,7 @@
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "model/builder.h"
+#include "pipeline/run_case.h"
 #include "signal/cfc.h"
 #include "sim/simulate.h"
 
@@ -94,9 +95,7 @@ SynthesizeResult synthesizeCase(const CaseSpec& original, const SynthesizeReques
             std::normal_distribution<double> nd(0.0, std::sqrt(ss / static_cast<double>(y.size())) * std::pow(10.0, -req.noise_db / 20));
             for (double& x : v) x += nd(rng);
         }
-        if (cs.scoring.cfc > 0)
-            v = filterCfc(v, cs.sim.output_dt, cs.scoring.cfc,
-                          cs.scoring.filter_variant.find("ISO") != std::string::npos ? CfcVariant::Iso6487 : CfcVariant::SaeJ211);
+        if (const CompareSettings f = compareSettingsOf(cs); f.cfc > 0) v = filterCfc(v, f.dt, f.cfc, f.filter);
         out.push_back(v);
     }
     res.rms_change = nch ? change / nch : 0;

@@ -10,6 +10,7 @@
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "model/builder.h"
+#include "score/compare.h"
 #include "score/injury.h"
 #include "signal/cfc.h"
 #include "signal/corridor.h"
@@ -38,10 +39,6 @@ double interpAt(const std::vector<double>& t, const std::vector<double>& y, doub
     for (size_t k = 1; k < t.size(); ++k)
         if (t[k] >= tq) return y[k - 1] + (tq - t[k - 1]) / (t[k] - t[k - 1]) * (y[k] - y[k - 1]);
     return y.back();
-}
-
-CfcVariant cfcVariantOf(const std::string& name) {
-    return name.find("ISO") != std::string::npos ? CfcVariant::Iso6487 : CfcVariant::SaeJ211;
 }
 
 // Before any simulation: every compared channel has a reference column of
@@ -84,6 +81,28 @@ std::vector<std::string> listVariants(const CaseSpec& cs) {
     for (const auto& v : cs.variants) out.push_back(v.name);
     if (out.empty()) out.push_back("");
     return out;
+}
+
+CompareSettings compareSettingsOf(const CaseSpec& cs) {
+    CompareSettings c;
+    c.cfc = cs.scoring.cfc;
+    c.filter = cs.scoring.filter_variant.find("ISO") != std::string::npos ? CfcVariant::Iso6487 : CfcVariant::SaeJ211;
+    c.dt = cs.sim.output_dt;
+    return c;
+}
+
+ChannelComparison scoreSeriesChannel(const CaseSpec& cs, const Series& s, const std::string& name,
+                                     const std::vector<double>& ref_t, const std::vector<double>& ref_y, double t0,
+                                     double t1) {
+    const std::vector<size_t> idx = findSamplesInside(s.t, t0, t1);
+    std::vector<double> grid, sim;
+    const auto& sv = s.get(name).values;
+    for (size_t k : idx) {
+        grid.push_back(s.t[k]);
+        sim.push_back(sv[k]);
+    }
+    std::vector<double> ref = interpLinear(ref_t, ref_y, grid);
+    return compareChannel(grid, std::move(ref), std::move(sim), compareSettingsOf(cs));
 }
 
 RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs, const Series& s) {
@@ -207,17 +226,9 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
         if (r.appliesTo(variant)) vr.requirements.push_back(checkRequirement(r, cs, vr.series));
     if (!reference) return vr;
 
-    // Scoring grid: the simulation's output samples inside the interval.
-    std::vector<double> grid;
-    std::vector<size_t> idx;
+    // Scored on the simulation's output samples inside the interval.
     const auto& rt = reference->time();
     const double t0 = std::max(cs.scoring.t_start, rt.front()), t1 = std::min(cs.scoring.t_end, rt.back());
-    for (size_t k = 0; k < vr.series.t.size(); ++k)
-        if (vr.series.t[k] >= t0 - 1e-12 && vr.series.t[k] <= t1 + 1e-12) {
-            grid.push_back(vr.series.t[k]);
-            idx.push_back(k);
-        }
-    const double dt = cs.sim.output_dt;
     for (const auto& ch : cs.channels) {
         if (!ch.compare) continue;
         if (!reference->has(ch.name))
@@ -229,24 +240,19 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
         } catch (const std::invalid_argument& e) {
             throw CsvError(reference->path + ": column '" + ch.name + "': " + e.what());
         }
-        std::vector<double> ref = interpLinear(rt, rc.values, grid), sim(grid.size());
-        const auto& sv = vr.series.get(ch.name).values;
-        for (size_t i = 0; i < idx.size(); ++i) sim[i] = sv[idx[i]];
-        if (cs.scoring.cfc > 0) {
-            const CfcVariant fv = cfcVariantOf(cs.scoring.filter_variant);
-            ref = filterCfc(ref, dt, cs.scoring.cfc, fv);
-            sim = filterCfc(sim, dt, cs.scoring.cfc, fv);
-        }
+        const ChannelComparison cmp = scoreSeriesChannel(cs, vr.series, ch.name, rt, rc.values, t0, t1);
+        const std::vector<double>& grid = cmp.t;
+        const std::vector<double>& ref = cmp.ref;
         ChannelScore sc;
         sc.channel = ch.name;
         sc.unit = ch.unit;
         sc.samples = static_cast<int>(grid.size());
-        sc.iso = calcIso18571(grid, ref, sim);
-        sc.sprague_geers = calcSpragueGeers(grid, ref, sim);
-        sc.rms_error = calcRmsError(ref, sim);
-        sc.normalised_rms = calcNormalisedRms(ref, sim);
-        sc.sim_peak = findPeak(grid, sim);
-        sc.ref_peak = findPeak(grid, ref);
+        sc.iso = cmp.iso;
+        sc.sprague_geers = cmp.sprague_geers;
+        sc.rms_error = cmp.rms_error;
+        sc.normalised_rms = cmp.normalised_rms;
+        sc.sim_peak = cmp.sim_peak;
+        sc.ref_peak = cmp.ref_peak;
         // Corridors: fraction of the interval inside, exceedance outside
         // normalised by the local width (signal/corridor.h).
         if (corridors)
@@ -260,7 +266,7 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
                 c.upper = interpLinear(ct.time(), ct.column(hi).values, grid);
                 c.mean = ref;
                 c.method = cs.reference.corridors[k].method;
-                const CorridorScore cscore = scoreAgainstCorridor(c, sim);
+                const CorridorScore cscore = scoreAgainstCorridor(c, cmp.sim);
                 sc.corridors.push_back({c.method, cscore.fraction_inside, cscore.mean_normalised_exceedance});
             }
         vr.scores.push_back(sc);

@@ -11,6 +11,7 @@
 #include "model/series.h"
 #include "model/spec.h"
 #include "pipeline/run_scores.h"
+#include "score/compare.h"
 #include "score/iso18571.h"
 #include "score/metrics.h"
 #include "sim/simulate.h"
@@ -92,6 +93,18 @@ std::vector<CaseResult> runCases(const std::vector<CaseRequest>& requests, int j
 ModelSpec applySets(ModelSpec m, const std::vector<std::string>& sets);
 
 // Requirement checks on a simulated series (also used by tests).
+// How the case's channels are scored (score/compare.h): its [scoring] CFC
+// filter on the output grid. Every path that scores a case's channel uses it.
+CompareSettings compareSettingsOf(const CaseSpec& cs);
+
+// Channel `name` of a simulated series scored against reference samples
+// (ref_t, ref_y; SI) on the series' own samples inside [t0, t1], the
+// reference interpolated linearly onto them: the one path by which the run,
+// the diagnosis' before/after scores and its held-out runs score.
+ChannelComparison scoreSeriesChannel(const CaseSpec& cs, const Series& s, const std::string& name,
+                                     const std::vector<double>& ref_t, const std::vector<double>& ref_y, double t0,
+                                     double t1);
+
 RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs, const Series& s);
 
 }  // namespace neckval

@@ -1,3 +1,5 @@
 neckval_add_test(test_iso18571 test_iso18571.cpp LIBS neckval_score)
 neckval_add_test(test_metrics test_metrics.cpp LIBS neckval_score)
 neckval_add_test(test_injury test_injury.cpp LIBS neckval_score)
+neckval_add_test(test_compare_channel test_compare_channel.cpp LIBS neckval_score)
+neckval_add_test(test_scoring_paths test_scoring_paths.cpp LIBS neckval_pipeline neckval_io)
