@@ -96,16 +96,6 @@ EffectedModel FitProblem::makeModel(const std::vector<double>& x) const {
     return em;
 }
 
-namespace {
-// Value of a channel at t - shift (linear; held at the ends).
-double shifted(const std::vector<double>& t, const std::vector<double>& y, double tq) {
-    if (tq <= t.front()) return y.front();
-    if (tq >= t.back()) return y.back();
-    const auto it = std::upper_bound(t.begin(), t.end(), tq);
-    const size_t i = static_cast<size_t>(it - t.begin());
-    return y[i - 1] + (tq - t[i - 1]) / (t[i] - t[i - 1]) * (y[i] - y[i - 1]);
-}
-}  // namespace
 
 Evaluation FitProblem::evaluate(const std::vector<double>& x) const {
     ++evals_;
@@ -130,7 +120,8 @@ Evaluation FitProblem::evaluate(const std::vector<double>& x) const {
             const auto& v = s.channels[c].values;
             e.sim[c].resize(target_.t.size());
             for (size_t k = 0; k < target_.t.size(); ++k) {
-                const double y = shifted(s.t, v, target_.t[k] - em.time_shift);
+                // At t - shift, held at the ends.
+                const double y = interpLinearAt(s.t, v, target_.t[k] - em.time_shift);
                 e.sim[c][k] = y;
                 const double r = (y - target_.ref[c][k]) / target_.scale[c];
                 e.rss[c] += (target_.sample_weight.empty() ? 1.0 : target_.sample_weight[k]) * r * r;
@@ -317,7 +308,7 @@ Series FitProblem::simulateFull(const std::vector<double>& x) const {
         const std::vector<double> t = s.t;
         for (auto& c : s.channels) {
             std::vector<double> v(t.size());
-            for (size_t k = 0; k < t.size(); ++k) v[k] = shifted(t, c.values, t[k] - em.time_shift);
+            for (size_t k = 0; k < t.size(); ++k) v[k] = interpLinearAt(t, c.values, t[k] - em.time_shift);
             c.values = v;
         }
     }

@@ -1,7 +1,7 @@
 # Pure data and force laws (no Simbody): usable by io/, score/, diagnose/.
 add_library(neckval_model_spec STATIC spec.cpp force_laws.cpp drive.cpp spatial_laws.cpp suggest.cpp channel_quantities.cpp)
 target_include_directories(neckval_model_spec PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(neckval_model_spec PRIVATE neckval_warnings fmt::fmt)
+target_link_libraries(neckval_model_spec PUBLIC neckval_signal PRIVATE neckval_warnings fmt::fmt)
 
 # The Simbody builder.
 add_library(neckval_model STATIC builder.cpp builder_spatial.cpp)

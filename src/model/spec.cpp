@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "signal/resample.h"
+
 namespace neckval {
 
 double Param::at(double t) const {
@@ -20,14 +22,7 @@ double Param::at(double t) const {
         if (t <= f.t0) return v0;
         return f.end_value + (v0 - f.end_value) * std::exp(-(t - f.t0) / f.tau);
     }
-    if (f.kind == "piecewise") {
-        if (t <= f.times.front()) return f.values.front();
-        if (t >= f.times.back()) return f.values.back();
-        const auto it = std::upper_bound(f.times.begin(), f.times.end(), t);
-        const size_t i = static_cast<size_t>(it - f.times.begin());
-        const double s = (t - f.times[i - 1]) / (f.times[i] - f.times[i - 1]);
-        return f.values[i - 1] + s * (f.values[i] - f.values[i - 1]);
-    }
+    if (f.kind == "piecewise") return interpLinearAt(f.times, f.values, t);
     throw std::logic_error("unknown time function kind '" + f.kind + "'");
 }
 

@@ -35,12 +35,6 @@ double firstCrossing(const std::vector<double>& t, const std::vector<double>& y,
     return std::nan("");
 }
 
-double interpAt(const std::vector<double>& t, const std::vector<double>& y, double tq) {
-    for (size_t k = 1; k < t.size(); ++k)
-        if (t[k] >= tq) return y[k - 1] + (tq - t[k - 1]) / (t[k] - t[k - 1]) * (y[k] - y[k - 1]);
-    return y.back();
-}
-
 // Before any simulation: every compared channel has a reference column of
 // its dimension, and the reference overlaps the scoring interval.
 void checkReference(const CaseSpec& cs, const CsvTable& ref) {
@@ -160,7 +154,7 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = (r.value - r.value_tol) * toDisp;
         out.hi = (r.value + r.value_tol) * toDisp;
         if (std::isfinite(tc)) {
-            const double val = interpAt(t, v, tc);
+            const double val = interpLinearAt(t, v, tc);
             out.value = val * toDisp;
             out.pass = std::abs(val - r.value) <= r.value_tol + 1e-12;
             std::snprintf(buf, sizeof buf, "%.3g %s when %s reaches %.3g %s (t = %.1f ms)", out.value,

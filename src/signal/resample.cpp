@@ -37,14 +37,18 @@ std::vector<double> interpLinear(const std::vector<double>& t, const std::vector
           << t.front() << ", " << t.back() << "]";
       throw std::invalid_argument(msg.str());
     }
-    if (q <= t.front()) { out[k] = y.front(); continue; }
-    if (q >= t.back()) { out[k] = y.back(); continue; }
-    const auto hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), q) - t.begin());
-    const std::size_t lo = hi - 1;
-    const double w = (q - t[lo]) / (t[hi] - t[lo]);
-    out[k] = y[lo] + w * (y[hi] - y[lo]);
+    out[k] = interpLinearAt(t, y, q);
   }
   return out;
+}
+
+double interpLinearAt(const std::vector<double>& t, const std::vector<double>& y, double tq) {
+  if (tq <= t.front()) return y.front();
+  if (tq >= t.back()) return y.back();
+  const auto hi = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), tq) - t.begin());
+  const std::size_t lo = hi - 1;
+  const double w = (tq - t[lo]) / (t[hi] - t[lo]);
+  return y[lo] + w * (y[hi] - y[lo]);
 }
 
 SampledSeries cropToInterval(const std::vector<double>& t, const std::vector<double>& y,

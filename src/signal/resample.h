@@ -20,6 +20,12 @@ std::vector<double> makeUniformGrid(double t0, double t1, double dt);
 std::vector<double> interpLinear(const std::vector<double>& t, const std::vector<double>& y,
                                  const std::vector<double>& tq);
 
+// The same at one time tq, held at the end values outside [t.front(),
+// t.back()], without checks (t strictly increasing, non-empty): the one
+// linear interpolation the project uses (time functions, the fit's shifted
+// channels, requirement values).
+double interpLinearAt(const std::vector<double>& t, const std::vector<double>& y, double tq);
+
 struct SampledSeries {
   std::vector<double> t, y;
 };

@@ -90,5 +90,16 @@ TEST(Resample, CropAndResample) {
   EXPECT_NEAR(r.y[18], 9.5, 1e-9);
 }
 
+// interpLinearAt holds the end values outside the data (a time function
+// before its first and after its last point) and is interpLinear inside.
+TEST(InterpLinearAt, HeldAtTheEndsLinearBetween) {
+  const std::vector<double> t = {0.0, 1.0, 3.0}, y = {2.0, 4.0, 0.0};
+  EXPECT_EQ(interpLinearAt(t, y, -5.0), 2.0);
+  EXPECT_EQ(interpLinearAt(t, y, 7.0), 0.0);
+  EXPECT_DOUBLE_EQ(interpLinearAt(t, y, 2.0), 2.0);  // halfway from 4 to 0
+  EXPECT_EQ(interpLinearAt(t, y, 1.0), 4.0);         // a sample exactly
+  EXPECT_EQ(interpLinearAt(t, y, 0.25), interpLinear(t, y, {0.25})[0]);
+}
+
 }  // namespace
 }  // namespace neckval
