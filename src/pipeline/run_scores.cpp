@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <filesystem>
 
-#include "score/iso18571.h"
-#include "signal/cfc.h"
+#include "pipeline/run_case.h"
+#include "score/compare.h"
 #include "signal/resample.h"
 
 namespace neckval {
@@ -12,27 +12,9 @@ namespace {
 
 constexpr size_t kMinRuns = 3;
 
-// R of `cmp` against `ref`, both on `grid` (uniform, spacing dt), after the
-// case's filter.
-double scoreOnGrid(const CaseSpec& cs, const std::vector<double>& grid, std::vector<double> ref,
-                   std::vector<double> cmp) {
-    if (cs.scoring.cfc > 0) {
-        const double dt = grid[1] - grid[0];
-        const CfcVariant fv = cs.scoring.filter_variant.find("ISO") != std::string::npos ? CfcVariant::Iso6487
-                                                                                          : CfcVariant::SaeJ211;
-        ref = filterCfc(ref, dt, cs.scoring.cfc, fv);
-        cmp = filterCfc(cmp, dt, cs.scoring.cfc, fv);
-    }
-    return calcIso18571(grid, ref, cmp).total;
-}
-
 // The samples of t inside the scoring interval (and inside [lo, hi]).
 std::vector<size_t> inInterval(const CaseSpec& cs, const std::vector<double>& t, double lo, double hi) {
-    std::vector<size_t> idx;
-    const double t0 = std::max(cs.scoring.t_start, lo), t1 = std::min(cs.scoring.t_end, hi);
-    for (size_t k = 0; k < t.size(); ++k)
-        if (t[k] >= t0 - 1e-12 && t[k] <= t1 + 1e-12) idx.push_back(k);
-    return idx;
+    return findSamplesInside(t, std::max(cs.scoring.t_start, lo), std::min(cs.scoring.t_end, hi));
 }
 
 }  // namespace
@@ -66,7 +48,10 @@ std::vector<RunChannelScore> scoreHumanCeiling(const CaseSpec& cs, const std::ve
                 const auto y = interpLinear(runs[j].time(), runs[j].column(ch.name).values, grid);
                 for (size_t i = 0; i < grid.size(); ++i) others[i] += y[i] / static_cast<double>(have.size() - 1);
             }
-            out.push_back({names[k], ch.name, scoreOnGrid(cs, grid, others, own)});
+            // The case's filter on the run's own sampling (the one scoring path, score/compare.h).
+            CompareSettings f = compareSettingsOf(cs);
+            f.dt = grid[1] - grid[0];
+            out.push_back({names[k], ch.name, compareChannel(grid, others, own, f).iso.total});
         }
     }
     return out;
@@ -77,18 +62,15 @@ std::vector<RunChannelScore> scoreAgainstRuns(const CaseSpec& cs, const Series& 
     const auto names = runNames(cs);
     for (const auto& ch : cs.channels) {
         if (!ch.compare) continue;
-        const auto& sv = sim.get(ch.name).values;
         for (size_t k = 0; k < runs.size(); ++k) {
             if (!runs[k].has(ch.name)) continue;
             const auto& tk = runs[k].time();
-            const auto idx = inInterval(cs, sim.t, tk.front(), tk.back());
-            if (idx.size() < 3) continue;
-            std::vector<double> grid, s;
-            for (size_t i : idx) {
-                grid.push_back(sim.t[i]);
-                s.push_back(sv[i]);
-            }
-            out.push_back({names[k], ch.name, scoreOnGrid(cs, grid, interpLinear(tk, runs[k].column(ch.name).values, grid), s)});
+            if (inInterval(cs, sim.t, tk.front(), tk.back()).size() < 3) continue;
+            // Scored as against the mean (pipeline/run_case.h scoreSeriesChannel).
+            const ChannelComparison c =
+                scoreSeriesChannel(cs, sim, ch.name, tk, runs[k].column(ch.name).values,
+                                   std::max(cs.scoring.t_start, tk.front()), std::min(cs.scoring.t_end, tk.back()));
+            out.push_back({names[k], ch.name, c.iso.total});
         }
     }
     return out;
