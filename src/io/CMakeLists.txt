@@ -2,7 +2,7 @@ add_library(neckval_io STATIC units.cpp csv.cpp atomic_file.cpp spec_io.cpp inte
             version.cpp)
 target_include_directories(neckval_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)
-target_link_libraries(neckval_io PUBLIC neckval_model_spec Threads::Threads PRIVATE tomlplusplus::tomlplusplus neckval_warnings)
+target_link_libraries(neckval_io PUBLIC neckval_model_spec Threads::Threads PRIVATE tomlplusplus::tomlplusplus fmt::fmt neckval_warnings)
 # The version and git commit, regenerated at every build (cmake/version.cmake
 # rewrites the header only when they change).
 find_package(Git QUIET)

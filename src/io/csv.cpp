@@ -1,5 +1,7 @@
 #include "io/csv.h"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -147,12 +149,9 @@ void writeCsvAtomic(const std::string& path, const std::vector<std::string>& com
     }
     os << '\n';
     const size_t n = columns.empty() ? 0 : columns[0].values->size();
-    char buf[64];
     for (size_t r = 0; r < n; ++r) {
-        for (size_t i = 0; i < columns.size(); ++i) {
-            std::snprintf(buf, sizeof buf, "%.9g", (*columns[i].values)[r] * scale[i]);
-            os << (i ? "," : "") << buf;
-        }
+        for (size_t i = 0; i < columns.size(); ++i)
+            os << (i ? "," : "") << fmt::format("{:.9g}", (*columns[i].values)[r] * scale[i]);
         os << '\n';
     }
     writeFileAtomic(path, os.str());

@@ -1,5 +1,7 @@
 #include "pipeline/run_case.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -119,7 +121,6 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
             t.push_back(s.t[k]);
             v.push_back(y[k]);
         }
-    char buf[256];
     if (r.kind == "peak_within" || r.kind == "peak_at_most") {
         size_t imax = 0;
         for (size_t k = 1; k < v.size(); ++k)
@@ -129,8 +130,7 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = r.kind == "peak_within" ? r.lo * toDisp : -INFINITY;
         out.hi = r.hi * toDisp;
         out.pass = v[imax] <= r.hi && (r.kind == "peak_at_most" || v[imax] >= r.lo);
-        std::snprintf(buf, sizeof buf, "peak %.3g %s at %.1f ms", out.value, ch.unit.c_str(), t[imax] * 1e3);
-        out.detail = buf;
+        out.detail = fmt::format("peak {:.3g} {} at {:.1f} ms", out.value, ch.unit, t[imax] * 1e3);
     } else if (r.kind == "crossing_time") {
         const double tc = firstCrossing(t, v, r.level);
         out.value_unit = "ms";
@@ -138,9 +138,8 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.hi = (r.time + r.time_tol) * 1e3;
         out.value = tc * 1e3;
         out.pass = std::isfinite(tc) && std::abs(tc - r.time) <= r.time_tol + 1e-12;
-        std::snprintf(buf, sizeof buf, "%s reaches %.3g %s at %s", r.channel.c_str(), r.level * toDisp,
-                      ch.unit.c_str(), std::isfinite(tc) ? (std::to_string(tc * 1e3).substr(0, 6) + " ms").c_str() : "never");
-        out.detail = buf;
+        out.detail = fmt::format("{} reaches {:.3g} {} at {}", r.channel, r.level * toDisp, ch.unit,
+                                 std::isfinite(tc) ? std::to_string(tc * 1e3).substr(0, 6) + " ms" : "never");
     } else if (r.kind == "value_at_crossing") {
         const ChannelSpec& oc = channelSpec(cs, r.other_channel);
         const double tc = firstCrossing(t, [&] {
@@ -157,16 +156,14 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
             const double val = interpLinearAt(t, v, tc);
             out.value = val * toDisp;
             out.pass = std::abs(val - r.value) <= r.value_tol + 1e-12;
-            std::snprintf(buf, sizeof buf, "%.3g %s when %s reaches %.3g %s (t = %.1f ms)", out.value,
-                          ch.unit.c_str(), r.other_channel.c_str(),
-                          r.level / parseUnit(oc.unit).to_si, oc.unit.c_str(), tc * 1e3);
+            out.detail = fmt::format("{:.3g} {} when {} reaches {:.3g} {} (t = {:.1f} ms)", out.value, ch.unit,
+                                     r.other_channel, r.level / parseUnit(oc.unit).to_si, oc.unit, tc * 1e3);
         } else {
             out.value = std::nan("");
             out.pass = false;
-            std::snprintf(buf, sizeof buf, "%s never reaches %.3g %s", r.other_channel.c_str(),
-                          r.level / parseUnit(oc.unit).to_si, oc.unit.c_str());
+            out.detail = fmt::format("{} never reaches {:.3g} {}", r.other_channel, r.level / parseUnit(oc.unit).to_si,
+                                     oc.unit);
         }
-        out.detail = buf;
     } else if (r.kind == "peak_target") {
         // The extremum with the target's sign: a published peak (value and
         // time) reproduced within value_tol and time_tol.
@@ -179,11 +176,10 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.hi = (r.value + r.value_tol) * toDisp;
         const double dv = v[ipk] - r.value, dtp = t[ipk] - r.time;
         out.pass = std::abs(dv) <= r.value_tol + 1e-12 && std::abs(dtp) <= r.time_tol + 1e-12;
-        std::snprintf(buf, sizeof buf,
-                      "peak %.4g %s at %.1f ms; published %.4g %s at %.1f ms; difference %+.3g %s (%+.1f %%), %+.1f ms",
-                      out.value, ch.unit.c_str(), t[ipk] * 1e3, r.value * toDisp, ch.unit.c_str(), r.time * 1e3,
-                      dv * toDisp, ch.unit.c_str(), 100.0 * dv / std::abs(r.value), dtp * 1e3);
-        out.detail = buf;
+        out.detail = fmt::format(
+            "peak {:.4g} {} at {:.1f} ms; published {:.4g} {} at {:.1f} ms; difference {:+.3g} {} ({:+.1f} %), {:+.1f} ms",
+            out.value, ch.unit, t[ipk] * 1e3, r.value * toDisp, ch.unit, r.time * 1e3, dv * toDisp, ch.unit,
+            100.0 * dv / std::abs(r.value), dtp * 1e3);
     } else if (r.kind == "hic_target") {
         std::vector<double> g(v.size());
         for (size_t k = 0; k < v.size(); ++k) g[k] = v[k] / 9.80665;
@@ -193,9 +189,8 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = r.value - r.value_tol;
         out.hi = r.value + r.value_tol;
         out.pass = std::abs(h.hic - r.value) <= r.value_tol;
-        std::snprintf(buf, sizeof buf, "HIC (window <= %.0f ms) %.4g over %.1f-%.1f ms; published %.4g",
-                      r.window * 1e3, h.hic, h.t1 * 1e3, h.t2 * 1e3, r.value);
-        out.detail = buf;
+        out.detail = fmt::format("HIC (window <= {:.0f} ms) {:.4g} over {:.1f}-{:.1f} ms; published {:.4g}", r.window * 1e3,
+                                 h.hic, h.t1 * 1e3, h.t2 * 1e3, r.value);
     } else {
         throw std::invalid_argument("unknown requirement kind '" + r.kind + "'");
     }

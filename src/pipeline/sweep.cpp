@@ -1,5 +1,7 @@
 #include "pipeline/sweep.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -110,9 +112,7 @@ SweepPlan makeMonteCarlo(const std::vector<SweepParam>& params, int samples, uns
 std::vector<std::string> sampleSets(const SweepPlan& plan, size_t sample) {
     std::vector<std::string> sets;
     for (size_t k = 0; k < plan.params.size(); ++k) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.17g", plan.values.at(sample)[k]);
-        std::string s = plan.params[k].name + "=" + buf;
+        std::string s = plan.params[k].name + "=" + fmt::format("{:.17g}", plan.values.at(sample)[k]);
         if (!plan.params[k].unit.empty()) s += " " + plan.params[k].unit;
         sets.push_back(std::move(s));
     }
@@ -178,17 +178,10 @@ std::string formatSweepCsv(const CaseSpec& cs, const std::string& variant, const
     for (const auto& p : plan.params) os << "," << p.name << " [" << (p.unit.empty() ? "SI" : p.unit) << "]";
     for (const auto& o : output_names) os << "," << o;
     os << "\n";
-    char buf[64];
     for (size_t i = 0; i < rows.size(); ++i) {
         os << i << "," << (rows[i].ok ? 1 : 0);
-        for (double v : plan.values.at(i)) {
-            std::snprintf(buf, sizeof buf, ",%.10g", v);
-            os << buf;
-        }
-        for (double v : rows[i].outputs) {
-            std::snprintf(buf, sizeof buf, ",%.10g", v);
-            os << buf;
-        }
+        for (double v : plan.values.at(i)) os << fmt::format(",{:.10g}", v);
+        for (double v : rows[i].outputs) os << fmt::format(",{:.10g}", v);
         os << "\n";
     }
     return os.str();
