@@ -1,6 +1,5 @@
 // neckval diagnose | synthesize | effects
 #include <CLI/CLI.hpp>
-#include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
@@ -19,212 +18,14 @@
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "report/report.h"
+#include "pipeline/run_case.h"
+#include "score/compare.h"
 #include "score/iso18571.h"
 #include "signal/resample.h"
 
 namespace fs = std::filesystem;
 
 namespace neckval {
-namespace {
-
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-    return o;
-}
-
-}  // namespace
-
-namespace {
-
-// The best model's parameters as a user applies them: unit, meaning,
-// interval, warnings where the fit is not physical (a bound hit, an
-// interval through the no-effect value), how to apply it, and whether the
-// residual it leaves is noise or still structured.
-void writeApplyingSection(std::ostringstream& h, const nlohmann::json& j, const CaseSpec& cs) {
-    const std::string best = j.value("best_model", std::string());
-    const nlohmann::json* model = nullptr;
-    for (const auto& c : j["ranked_models"])
-        if (c["id"] == best) model = &c;
-    h << "<h2>The result, and how to apply it</h2>\n";
-    if (!model || (*model)["parameters"].empty()) {
-        h << "<p>The best model (" << esc(best) << ") has no fitted parameters.</p>\n";
-    } else {
-        h << "<table><tr><th>parameter</th><th>value</th><th>95 % interval</th><th>unit</th><th>meaning</th>"
-             "<th>warning</th></tr>\n";
-        for (const auto& p : (*model)["parameters"]) {
-            if (p["value"].is_null()) continue;
-            std::string warn;
-            if (p.value("at_bound", false))
-                warn = "stopped at a bound of its range: the data want more; the value is a limit, not an estimate";
-            if (p["se"].is_null()) warn += std::string(warn.empty() ? "" : "; ") + "no standard error (the fit could not "
-                                                                                    "resolve it)";
-            h << "<tr><td>" << esc(p["name"].get<std::string>()) << "</td><td>"
-              << fmt::format("{:.4g}", p["value"].get<double>()) << "</td><td>"
-              << (p["se"].is_null() ? std::string("&ndash;")
-                                    : fmt::format("{:.4g} .. {:.4g}", p["ci95"][0].get<double>(), p["ci95"][1].get<double>()))
-              << "</td><td>" << esc(p["unit"].get<std::string>()) << "</td><td>" << esc(p.value("meaning", std::string()))
-              << "</td><td" << (warn.empty() ? ">" : " class=\"warn\">") << esc(warn) << "</td></tr>\n";
-        }
-        h << "</table>\n";
-    }
-    h << "<p>To apply: the free parameters (scale factors of the case's <code>[diagnosis.free]</code>) are fitted and "
-         "stored by <code>neckval calibrate " << esc(cs.dir) << " --out PARAMS.toml</code> and applied with "
-         "<code>--params PARAMS.toml</code> (or <code>--set NAME=VALUE</code> on each target parameter); an effect "
-         "is a mechanism the model lacks: <code>neckval synthesize " << esc(cs.dir) << " --effect " << esc(best)
-      << " --set ...</code> runs the model with it, and the model file needs it added to keep it.</p>\n";
-    // The residual the best model leaves: white (noise) or structured.
-    std::vector<std::string> structured;
-    int white = 0, total = 0;
-    for (const auto& s : j["residuals"])
-        if (s["model"] == best) {
-            ++total;
-            if (s["white"].get<bool>()) ++white;
-            else structured.push_back(s["channel"].get<std::string>());
-        }
-    if (total) {
-        h << "<p><b>What is left:</b> after " << esc(best) << " the residual is white (Ljung-Box, 5 %) on " << white
-          << " of " << total << " channel(s)";
-        if (!structured.empty()) {
-            h << "; still structured on ";
-            for (size_t i = 0; i < structured.size(); ++i) h << (i ? ", " : "") << esc(structured[i]);
-            h << ": something the candidates do not describe remains";
-        }
-        h << ".</p>\n";
-    }
-}
-
-}  // namespace
-
-void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nlohmann::json& j,
-                        const std::vector<double>& ref_t,
-                        const std::vector<std::pair<std::string, std::vector<double>>>& ref, const std::string& dir) {
-    fs::create_directories(dir);
-    std::ostringstream h;
-    char b[512];
-    h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis " << esc(cs.id)
-      << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}.warn{background:#fff3e0}"
-         "img{width:520px;border:1px solid #ddd}</style></head><body>\n";
-    h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
-    h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
-      << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
-      << fmt::format(" simulations, {:.1f} s.</p>\n", r.wall_seconds);
-    if (j.contains("parameter_set"))
-        h << "<p>Parameter set <code>" << esc(j["parameter_set"]["file"].get<std::string>()) << "</code>, fitted on "
-          << esc(j["parameter_set"]["fitted_on"].get<std::string>()) << ".</p>\n";
-    // (snprintf's return value was streamed here once: "BIC weight 40.88".)
-    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << fmt::format(" (BIC weight {:.2f}", r.confidence)
-      << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
-    h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
-      << "</th><th>gain</th></tr>";
-    for (size_t i = 0; i < r.score_before.size(); ++i) {
-        std::snprintf(b, sizeof b, "<tr><td>%s</td><td>%.3f</td><td>%.3f</td><td>%+.3f</td></tr>", r.score_before[i].first.c_str(),
-                      r.score_before[i].second, r.score_after[i].second, r.score_after[i].second - r.score_before[i].second);
-        h << b;
-    }
-    h << "</table>\n<h2>Ranked models</h2><table><tr><th>model</th><th>k</th><th>&Delta;BIC vs recalibrate</th><th>&Delta;AICc</th>"
-         "<th>BIC weight</th><th>fitted parameters (95 % interval)</th><th>cause</th></tr>";
-    for (const auto& c : j["ranked_models"]) {
-        std::string ps;
-        for (const auto& p : c["parameters"]) {
-            if (p["value"].is_null()) continue;
-            std::snprintf(b, sizeof b, "%s = %.4g", p["name"].get<std::string>().c_str(), p["value"].get<double>());
-            ps += b;
-            if (!p["se"].is_null()) {
-                std::snprintf(b, sizeof b, " (%.4g .. %.4g)", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
-                ps += b;
-            }
-            ps += " " + p["unit"].get<std::string>() + "<br>";
-        }
-        std::snprintf(b, sizeof b, "<tr><td>%s</td><td>%d</td><td>%.1f</td><td>%.1f</td><td>%.3f</td>",
-                      c["id"].get<std::string>().c_str(), c["k"].get<int>(),
-                      c["delta_bic_vs_recalibrate"].is_null() ? NAN : c["delta_bic_vs_recalibrate"].get<double>(),
-                      c["delta_aicc_vs_recalibrate"].is_null() ? NAN : c["delta_aicc_vs_recalibrate"].get<double>(),
-                      c["bic_weight"].is_null() ? NAN : c["bic_weight"].get<double>());
-        h << b << "<td>" << ps << "</td><td>" << esc(c["cause"].get<std::string>()) << "</td></tr>\n";
-    }
-    h << "</table>\n";
-    writeApplyingSection(h, j, cs);
-    if (!r.skipped.empty()) {
-        h << "<p><b>Causes that could not be tested here</b> (no catalog effect applies to this case): ";
-        for (const auto& s : r.skipped) h << esc(s) << "; ";
-        h << "</p>\n";
-    }
-    if (!j["mimicked_by_recalibration"].empty()) {
-        h << "<p>Not fitted, because a recalibration reproduces them on the compared channels (the data cannot tell "
-             "them apart; at each effect's typical size, the part of its change no refit of the free parameters "
-             "absorbs): ";
-        for (const auto& m : j["mimicked_by_recalibration"]) {
-            std::snprintf(b, sizeof b, "%s (%.2g %% left); ", m["effect"].get<std::string>().c_str(),
-                          100 * (m["unexplained_fraction"].is_null() ? NAN : m["unexplained_fraction"].get<double>()));
-            h << b;
-        }
-        h << "</p>\n";
-    }
-    h << "<h2>Where the simulation is wrong</h2><table><tr><th>channel</th><th>model</th><th>residual RMS per phase</th>"
-         "<th>white (Ljung-Box Q &lt; crit)</th><th>max corr. with input</th></tr>";
-    for (const auto& s : j["residuals"]) {
-        std::string ph;
-        for (size_t i = 0; i < s["phase_rms"].size(); ++i) {
-            std::snprintf(b, sizeof b, "%.0f-%.0f ms: %.3g; ", s["phase_edges_ms"][i].get<double>(),
-                          s["phase_edges_ms"][i + 1].get<double>(), s["phase_rms"][i].get<double>());
-            ph += b;
-        }
-        std::snprintf(b, sizeof b, "<tr><td>%s</td><td>%s</td><td>%s %s</td><td>%s (Q %.1f, crit %.1f)</td><td>%.2f at %.1f ms</td></tr>",
-                      s["channel"].get<std::string>().c_str(), s["model"].get<std::string>().c_str(), ph.c_str(),
-                      s["unit"].get<std::string>().c_str(), s["white"].get<bool>() ? "yes" : "no", s["ljung_box_q"].get<double>(),
-                      s["ljung_box_crit_5pct"].get<double>(), s["max_xcorr_with_input"].get<double>(), s["xcorr_lag_ms"].get<double>());
-        h << b;
-    }
-    h << "</table>\n";
-    if (!r.windows.empty()) {
-        h << "<h2>Free parameters re-estimated in windows</h2><table><tr><th>window [ms]</th>";
-        for (const auto& c : r.candidates)
-            if (c.id == "recalibrate")
-                for (const auto& n : c.fit.names) h << "<th>" << esc(n) << "</th>";
-        h << "</tr>";
-        for (const auto& w : r.windows) {
-            std::snprintf(b, sizeof b, "<tr><td>%.0f - %.0f</td>", w.t0 * 1e3, w.t1 * 1e3);
-            h << b;
-            for (size_t i = 0; i < w.x.size(); ++i) {
-                std::snprintf(b, sizeof b, "<td>%.4g &plusmn; %.2g</td>", w.x[i], w.se[i]);
-                h << b;
-            }
-            h << "</tr>";
-        }
-        std::snprintf(b, sizeof b, "</table><p>Constancy: chi-square %.1f against %.1f (5 %%): %s.", r.constancy_chi2,
-                      r.constancy_crit, r.constant ? "constant" : "NOT constant");
-        h << b;
-        if (std::isfinite(r.window_breakpoint_ms)) {
-            std::snprintf(b, sizeof b, " The windows depart from the first at %.1f ms.", r.window_breakpoint_ms);
-            h << b;
-        }
-        if (std::isfinite(r.breakpoint_ms) && r.breakpoint_ms != r.window_breakpoint_ms) {
-            std::snprintf(b, sizeof b, " The named effect's onset: %.1f ms.", r.breakpoint_ms);
-            h << b;
-        }
-        h << "</p>\n";
-    }
-    h << "<h2>Before and after</h2><p>";
-    for (const auto& name : r.target.channels) {
-        const ChannelSpec* ch = nullptr;
-        for (const auto& c : cs.channels)
-            if (c.name == name) ch = &c;
-        const double k = 1.0 / parseUnit(ch->unit).to_si;
-        std::vector<double> a, bb, rt = ref_t, ry;
-        for (double v : r.series_nominal.get(name).values) a.push_back(v * k);
-        for (double v : r.series_best.get(name).values) bb.push_back(v * k);
-        for (const auto& rc : ref)
-            if (rc.first == name)
-                for (double v : rc.second) ry.push_back(v * k);
-        plotChannel(dir, name, cs.id + ": " + name + " before and after", name + " [" + ch->unit + "]", r.series_nominal.t,
-                    {{"nominal", a}, {r.best_id, bb}}, &rt, &ry, r.reference_label, {});
-        h << "<a href=\"" << esc(name) << ".png\"><img src=\"" << esc(name) << ".png\" alt=\"" << esc(name) << "\"></a>";
-    }
-    h << "</p><p><a href=\"diagnosis.json\">diagnosis.json</a></p></body></html>\n";
-    writeFileAtomic((fs::path(dir) / "diagnosis.html").string(), h.str());
-}
 
 void addDiagnoseVerbs(CLI::App& app) {
     {
@@ -344,16 +145,13 @@ void addDiagnoseVerbs(CLI::App& app) {
                 int n = 0;
                 for (const auto& name : r.target.channels) {
                     if (!run.has(name)) continue;
-                    std::vector<double> grid, a, b;
-                    for (size_t k = 0; k < r.series_nominal.t.size(); ++k) {
-                        const double t = r.series_nominal.t[k];
-                        if (t < r.target.t.front() - 1e-12 || t > std::min(r.target.t.back(), run.time().back()) + 1e-12) continue;
-                        grid.push_back(t);
-                        a.push_back(r.series_nominal.get(name).values[k]);
-                        b.push_back(r.series_best.get(name).values[k]);
-                    }
-                    const auto y = interpLinear(run.time(), run.column(name).values, grid);
-                    const double ra = calcIso18571(grid, y, a).total, rb = calcIso18571(grid, y, b).total;
+                    // Scored as the run scores (pipeline/run_case.h scoreSeriesChannel).
+                    const double t1 = std::min(r.target.t.back(), run.time().back());
+                    const auto scoreOf = [&](const Series& s) {
+                        return scoreSeriesChannel(cs, s, name, run.time(), run.column(name).values, r.target.t.front(), t1)
+                            .iso.total;
+                    };
+                    const double ra = scoreOf(r.series_nominal), rb = scoreOf(r.series_best);
                     e["channels"][name] = {{"before", ra}, {"after", rb}};
                     before += ra;
                     after += rb;

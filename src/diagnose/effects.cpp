@@ -13,22 +13,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-// Which parameters of each law type are stiffnesses and dampings.
-const std::map<std::string, std::vector<std::string>>& stiffnessParams() {
-    static const std::map<std::string, std::vector<std::string>> m = {
-        {"atb_flexure", {"k1", "k2", "k3"}},
-        {"nine_parameter", {"kl1", "kl2", "ku1", "ku2", "kh"}},
-        {"spring_damper", {"k"}},
-        {"voigt_slip", {"slip_k1", "slip_k2"}},
-    };
-    return m;
-}
-const std::map<std::string, std::string>& dampingParam() {
-    static const std::map<std::string, std::string> m = {
-        {"atb_flexure", "c"}, {"nine_parameter", "c"}, {"spring_damper", "d"}, {"voigt_slip", "slip_c1"}};
-    return m;
-}
-
 const JointLawSpec* lawAt(const ModelSpec& m, const std::string& joint) {
     for (const auto& l : m.laws)
         if (l.joint == joint) return &l;
@@ -51,16 +35,10 @@ std::vector<std::string> paramsOf(const ModelSpec& m, const std::vector<std::str
     for (const auto& j : joints)
         for (const auto& l : m.laws) {
             if (l.joint != j) continue;
-            if (stiffness) {
-                const auto it = stiffnessParams().find(l.type);
-                if (it == stiffnessParams().end()) continue;
-                for (const auto& p : it->second)
-                    if (m.params.count(j + "." + p)) out.push_back(j + "." + p);
-            } else {
-                const auto it = dampingParam().find(l.type);
-                if (it != dampingParam().end() && m.params.count(j + "." + it->second))
-                    out.push_back(j + "." + it->second);
-            }
+            // Its table's stiffness parameters (all) or damping parameter.
+            const ParamRole role = stiffness ? ParamRole::stiffness : ParamRole::damping;
+            for (const auto& info : findJointLaw(l.type).params)
+                if (info.role == role && m.params.count(j + "." + info.name)) out.push_back(j + "." + info.name);
         }
     return out;
 }
@@ -350,11 +328,7 @@ EffectedModel applyEffect(const std::string& id, const std::vector<double>& v, c
         out.time_shift = v.at(0) * 1e-3;
     } else if (id == "gravity_offset") {
         for (auto& c : out.channels)
-            if (c.quantity == "point_acceleration") {
-                const auto bar = c.component.find('|');
-                const std::string meas = c.component.substr(bar + 1);
-                c.component = c.component.substr(0, bar) + "|" + (meas == "accelerometer" ? "kinematic" : "accelerometer");
-            }
+            if (c.quantity == "point_acceleration") c.measure = c.measure == "accelerometer" ? "kinematic" : "accelerometer";
     } else if (id == "axial_compliance") {
         out.variant = cs.diagnosis.structural_axial;
         m = cs.modelFor(out.variant);

@@ -12,6 +12,7 @@
 #include "io/spec_io.h"
 #include "io/units.h"
 #include "model/builder.h"
+#include "score/compare.h"
 #include "score/injury.h"
 #include "signal/cfc.h"
 #include "signal/corridor.h"
@@ -49,16 +50,6 @@ double fallingCrossing(const std::vector<double>& t, const std::vector<double>& 
 
 double crossingOf(const RequirementSpec& r, const std::vector<double>& t, const std::vector<double>& y) {
     return r.direction == "falling" ? fallingCrossing(t, y, r.level) : firstCrossing(t, y, r.level);
-}
-
-double interpAt(const std::vector<double>& t, const std::vector<double>& y, double tq) {
-    for (size_t k = 1; k < t.size(); ++k)
-        if (t[k] >= tq) return y[k - 1] + (tq - t[k - 1]) / (t[k] - t[k - 1]) * (y[k] - y[k - 1]);
-    return y.back();
-}
-
-CfcVariant cfcVariantOf(const std::string& name) {
-    return name.find("ISO") != std::string::npos ? CfcVariant::Iso6487 : CfcVariant::SaeJ211;
 }
 
 // Before any simulation: every compared channel has a reference column of
@@ -103,6 +94,28 @@ std::vector<std::string> listVariants(const CaseSpec& cs) {
     return out;
 }
 
+CompareSettings compareSettingsOf(const CaseSpec& cs) {
+    CompareSettings c;
+    c.cfc = cs.scoring.cfc;
+    c.filter = cs.scoring.filter_variant.find("ISO") != std::string::npos ? CfcVariant::Iso6487 : CfcVariant::SaeJ211;
+    c.dt = cs.sim.output_dt;
+    return c;
+}
+
+ChannelComparison scoreSeriesChannel(const CaseSpec& cs, const Series& s, const std::string& name,
+                                     const std::vector<double>& ref_t, const std::vector<double>& ref_y, double t0,
+                                     double t1) {
+    const std::vector<size_t> idx = findSamplesInside(s.t, t0, t1);
+    std::vector<double> grid, sim;
+    const auto& sv = s.get(name).values;
+    for (size_t k : idx) {
+        grid.push_back(s.t[k]);
+        sim.push_back(sv[k]);
+    }
+    std::vector<double> ref = interpLinear(ref_t, ref_y, grid);
+    return compareChannel(grid, std::move(ref), std::move(sim), compareSettingsOf(cs));
+}
+
 RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs, const Series& s) {
     RequirementResult out;
     out.id = r.id;
@@ -123,7 +136,6 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
             t.push_back(s.t[k]);
             v.push_back(y[k]);
         }
-    char buf[256];
     if (r.kind == "peak_within" || r.kind == "peak_at_most") {
         size_t imax = 0;
         for (size_t k = 1; k < v.size(); ++k)
@@ -133,8 +145,7 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = r.kind == "peak_within" ? r.lo * toDisp : -INFINITY;
         out.hi = r.hi * toDisp;
         out.pass = v[imax] <= r.hi && (r.kind == "peak_at_most" || v[imax] >= r.lo);
-        std::snprintf(buf, sizeof buf, "peak %.3g %s at %.1f ms", out.value, ch.unit.c_str(), t[imax] * 1e3);
-        out.detail = buf;
+        out.detail = fmt::format("peak {:.3g} {} at {:.1f} ms", out.value, ch.unit, t[imax] * 1e3);
     } else if (r.kind == "crossing_time") {
         const double tc = crossingOf(r, t, v);
         out.value_unit = "ms";
@@ -158,19 +169,18 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = (r.value - r.value_tol) * toDisp;
         out.hi = (r.value + r.value_tol) * toDisp;
         if (std::isfinite(tc)) {
-            const double val = interpAt(t, v, tc);
+            const double val = interpLinearAt(t, v, tc);
             out.value = val * toDisp;
             out.pass = std::abs(val - r.value) <= r.value_tol + 1e-12;
-            std::snprintf(buf, sizeof buf, "%.3g %s when %s %s %.3g %s (t = %.1f ms)", out.value,
-                          ch.unit.c_str(), r.other_channel.c_str(), r.direction == "falling" ? "falls back to" : "reaches",
-                          r.level / parseUnit(oc.unit).to_si, oc.unit.c_str(), tc * 1e3);
+            out.detail = fmt::format("{:.3g} {} when {} {} {:.3g} {} (t = {:.1f} ms)", out.value, ch.unit,
+                                     r.other_channel, r.direction == "falling" ? "falls back to" : "reaches",
+                                     r.level / parseUnit(oc.unit).to_si, oc.unit, tc * 1e3);
         } else {
             out.value = std::nan("");
             out.pass = false;
-            std::snprintf(buf, sizeof buf, "%s never reaches %.3g %s", r.other_channel.c_str(),
-                          r.level / parseUnit(oc.unit).to_si, oc.unit.c_str());
+            out.detail = fmt::format("{} never reaches {:.3g} {}", r.other_channel, r.level / parseUnit(oc.unit).to_si,
+                                     oc.unit);
         }
-        out.detail = buf;
     } else if (r.kind == "peak_time") {
         // The time of the channel's maximum (a table row "max at 60 ms").
         const size_t imax = static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
@@ -209,11 +219,10 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.hi = (r.value + r.value_tol) * toDisp;
         const double dv = v[ipk] - r.value, dtp = t[ipk] - r.time;
         out.pass = std::abs(dv) <= r.value_tol + 1e-12 && std::abs(dtp) <= r.time_tol + 1e-12;
-        std::snprintf(buf, sizeof buf,
-                      "peak %.4g %s at %.1f ms; published %.4g %s at %.1f ms; difference %+.3g %s (%+.1f %%), %+.1f ms",
-                      out.value, ch.unit.c_str(), t[ipk] * 1e3, r.value * toDisp, ch.unit.c_str(), r.time * 1e3,
-                      dv * toDisp, ch.unit.c_str(), 100.0 * dv / std::abs(r.value), dtp * 1e3);
-        out.detail = buf;
+        out.detail = fmt::format(
+            "peak {:.4g} {} at {:.1f} ms; published {:.4g} {} at {:.1f} ms; difference {:+.3g} {} ({:+.1f} %), {:+.1f} ms",
+            out.value, ch.unit, t[ipk] * 1e3, r.value * toDisp, ch.unit, r.time * 1e3, dv * toDisp, ch.unit,
+            100.0 * dv / std::abs(r.value), dtp * 1e3);
     } else if (r.kind == "hic_target") {
         std::vector<double> g(v.size());
         for (size_t k = 0; k < v.size(); ++k) g[k] = v[k] / 9.80665;
@@ -223,9 +232,8 @@ RequirementResult checkRequirement(const RequirementSpec& r, const CaseSpec& cs,
         out.lo = r.value - r.value_tol;
         out.hi = r.value + r.value_tol;
         out.pass = std::abs(h.hic - r.value) <= r.value_tol;
-        std::snprintf(buf, sizeof buf, "HIC (window <= %.0f ms) %.4g over %.1f-%.1f ms; published %.4g",
-                      r.window * 1e3, h.hic, h.t1 * 1e3, h.t2 * 1e3, r.value);
-        out.detail = buf;
+        out.detail = fmt::format("HIC (window <= {:.0f} ms) {:.4g} over {:.1f}-{:.1f} ms; published {:.4g}", r.window * 1e3,
+                                 h.hic, h.t1 * 1e3, h.t2 * 1e3, r.value);
     } else {
         throw std::invalid_argument("unknown requirement kind '" + r.kind + "'");
     }
@@ -250,17 +258,9 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
         if (r.appliesTo(variant)) vr.requirements.push_back(checkRequirement(r, cs, vr.series));
     if (!reference) return vr;
 
-    // Scoring grid: the simulation's output samples inside the interval.
-    std::vector<double> grid;
-    std::vector<size_t> idx;
+    // Scored on the simulation's output samples inside the interval.
     const auto& rt = reference->time();
     const double t0 = std::max(cs.scoring.t_start, rt.front()), t1 = std::min(cs.scoring.t_end, rt.back());
-    for (size_t k = 0; k < vr.series.t.size(); ++k)
-        if (vr.series.t[k] >= t0 - 1e-12 && vr.series.t[k] <= t1 + 1e-12) {
-            grid.push_back(vr.series.t[k]);
-            idx.push_back(k);
-        }
-    const double dt = cs.sim.output_dt;
     for (const auto& ch : cs.channels) {
         if (!ch.compare) continue;
         if (!reference->has(ch.name))
@@ -272,24 +272,19 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
         } catch (const std::invalid_argument& e) {
             throw CsvError(reference->path + ": column '" + ch.name + "': " + e.what());
         }
-        std::vector<double> ref = interpLinear(rt, rc.values, grid), sim(grid.size());
-        const auto& sv = vr.series.get(ch.name).values;
-        for (size_t i = 0; i < idx.size(); ++i) sim[i] = sv[idx[i]];
-        if (cs.scoring.cfc > 0) {
-            const CfcVariant fv = cfcVariantOf(cs.scoring.filter_variant);
-            ref = filterCfc(ref, dt, cs.scoring.cfc, fv);
-            sim = filterCfc(sim, dt, cs.scoring.cfc, fv);
-        }
+        const ChannelComparison cmp = scoreSeriesChannel(cs, vr.series, ch.name, rt, rc.values, t0, t1);
+        const std::vector<double>& grid = cmp.t;
+        const std::vector<double>& ref = cmp.ref;
         ChannelScore sc;
         sc.channel = ch.name;
         sc.unit = ch.unit;
         sc.samples = static_cast<int>(grid.size());
-        sc.iso = calcIso18571(grid, ref, sim);
-        sc.sprague_geers = calcSpragueGeers(grid, ref, sim);
-        sc.rms_error = calcRmsError(ref, sim);
-        sc.normalised_rms = calcNormalisedRms(ref, sim);
-        sc.sim_peak = findPeak(grid, sim);
-        sc.ref_peak = findPeak(grid, ref);
+        sc.iso = cmp.iso;
+        sc.sprague_geers = cmp.sprague_geers;
+        sc.rms_error = cmp.rms_error;
+        sc.normalised_rms = cmp.normalised_rms;
+        sc.sim_peak = cmp.sim_peak;
+        sc.ref_peak = cmp.ref_peak;
         // Corridors: fraction of the interval inside, exceedance outside
         // normalised by the local width (signal/corridor.h).
         if (corridors)
@@ -303,7 +298,7 @@ VariantResult runVariant(const CaseSpec& cs, const CsvTable* reference, const st
                 c.upper = interpLinear(ct.time(), ct.column(hi).values, grid);
                 c.mean = ref;
                 c.method = cs.reference.corridors[k].method;
-                const CorridorScore cscore = scoreAgainstCorridor(c, sim);
+                const CorridorScore cscore = scoreAgainstCorridor(c, cmp.sim);
                 sc.corridors.push_back({c.method, cscore.fraction_inside, cscore.mean_normalised_exceedance});
             }
         vr.scores.push_back(sc);
