@@ -166,6 +166,7 @@ const char* kVariant = "sim2";
 const char* kRequirement = R"(
 [[requirement]]
 id = "peak_rotation"
+role = "gating"
 kind = "peak_within"
 channel = "hp_rotation"
 lo = { value = 0, unit = "deg" }
