@@ -19,6 +19,7 @@
 #include "pipeline/verdict.h"
 #include "report/report.h"
 #include "score/iso18571.h"
+#include "score/metrics.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -146,11 +147,12 @@ std::string channelPlotBase(const std::string& variant, const std::string& chann
     return safeName(variant) + "/" + channel;
 }
 
-// The maximum of a channel in display units (NaN if absent or empty).
-double peakOf(const Series& sr, const std::string& channel, const std::string& unit) {
+// The peak of a channel: its value of largest magnitude, sign kept, in
+// display units (NaN if absent or empty).
+double peakOf(const Series& sr, const std::string& channel, const std::string& unit, const ScoringSettings& in) {
     for (const auto& c : sr.channels)
         if (c.name == channel && !c.values.empty())
-            return toDisplay(*std::max_element(c.values.begin(), c.values.end()), unit);
+            return toDisplay(findPeakIn(sr.t, c.values, in.t_start, in.t_end).value, unit);
     return NAN;
 }
 
@@ -199,26 +201,26 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
         }
         h << "</table>\n<table><tr><th>severity</th><th>peak</th>";
         for (const auto& vn : variants) h << "<th>" << esc(vn) << "</th>";
-        h << "<th>measured runs (min&ndash;max, n)</th></tr>\n";
+        h << "<th>measured runs' peaks (min&ndash;max, n)</th></tr>\n<tr><td colspan=\"99\"><small>peak: the value of "
+             "largest magnitude in the scoring interval, sign kept; green inside the runs' range, red outside</small></td></tr>\n";
         for (const CaseResult* c : cases)
             for (const auto& chName : c->spec.series_peaks) {
                 std::string unit;
                 for (const auto& ch : c->spec.channels)
                     if (ch.name == chName) unit = ch.unit;
-                h << "<tr><td>" << esc(c->spec.severity) << "</td><td>max " << esc(chName) << " [" << esc(unit) << "]</td>";
+                h << "<tr><td>" << esc(c->spec.severity) << "</td><td>peak " << esc(chName) << " [" << esc(unit) << "]</td>";
                 double lo = HUGE_VAL, hi = -HUGE_VAL;
                 int n = 0;
                 for (const auto& run : c->runs)
                     if (run.has(chName)) {
-                        const auto& y = run.column(chName).values;
-                        const double pk = toDisplay(*std::max_element(y.begin(), y.end()), unit);
+                        const double pk = toDisplay(findPeakIn(run.time(), run.column(chName).values, c->spec.scoring.t_start, c->spec.scoring.t_end).value, unit);
                         lo = std::min(lo, pk), hi = std::max(hi, pk), ++n;
                     }
                 for (const auto& vn : variants) {
                     std::string cell = "&ndash;";
                     for (const auto& v : c->variants)
                         if (safeName(v.variant) == vn && v.ok) {
-                            const double pk = peakOf(v.series, chName, unit);
+                            const double pk = peakOf(v.series, chName, unit, c->spec.scoring);
                             const bool inside = n && pk >= lo && pk <= hi;
                             cell = "<span class=\"" + std::string(n ? (inside ? "pass" : "fail") : "") + "\">" + num(pk, "{:.4g}") + "</span>";
                         }

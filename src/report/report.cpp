@@ -16,6 +16,7 @@
 #include "io/interrupt.h"
 #include "io/parallel.h"
 #include "io/units.h"
+#include "score/metrics.h"
 #include "signal/resample.h"
 
 #include <fmt/format.h>
@@ -409,18 +410,17 @@ json makeResultJson(const CaseResult& r) {
             int n = 0;
             for (const auto& run : r.runs)
                 if (run.has(name)) {
-                    const auto& y = run.column(name).values;
-                    const double pk = toDisplay(*std::max_element(y.begin(), y.end()), ch.unit);
+                    const double pk = toDisplay(findPeakIn(run.time(), run.column(name).values, cs.scoring.t_start, cs.scoring.t_end).value, ch.unit);
                     lo = std::min(lo, pk), hi = std::max(hi, pk), ++n;
                 }
             if (n) runs = {{"min", num(lo)}, {"max", num(hi)}, {"n", n}};
             json vars = json::object();
             for (const auto& v : r.variants)
                 if (v.ok) {
-                    const auto& y = v.series.get(name).values;
-                    vars[safeName(v.variant)] = num(toDisplay(*std::max_element(y.begin(), y.end()), ch.unit));
+                    vars[safeName(v.variant)] = num(toDisplay(findPeakIn(v.series.t, v.series.get(name).values, cs.scoring.t_start, cs.scoring.t_end).value, ch.unit));
                 }
-            peaks.push_back({{"channel", name}, {"unit", ch.unit}, {"measured_runs", runs}, {"model", vars}});
+            peaks.push_back({{"channel", name}, {"unit", ch.unit}, {"definition", "value of largest magnitude in the scoring interval, sign kept"},
+                             {"measured_runs", runs}, {"model", vars}});
         }
         j["series"] = {{"name", cs.series}, {"severity", cs.severity}, {"peaks", peaks}};
     }

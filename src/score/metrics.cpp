@@ -56,6 +56,15 @@ Peak findPeak(const std::vector<double>& t, const std::vector<double>& y, bool a
   return Peak{y[best], t[best]};
 }
 
+Peak findPeakIn(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1, bool absolute) {
+  checkSeries(t, y, "findPeakIn");
+  std::vector<double> ts, ys;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 - 1e-12 && t[i] <= t1 + 1e-12) ts.push_back(t[i]), ys.push_back(y[i]);
+  if (ys.empty()) return Peak{std::nan(""), std::nan("")};
+  return findPeak(ts, ys, absolute);
+}
+
 PeakComparison comparePeaks(const std::vector<double>& t, const std::vector<double>& ref,
                             const std::vector<double>& cmp, bool absolute) {
   PeakComparison pc{};

@@ -26,6 +26,9 @@ struct Peak {
   double value, time;
 };
 Peak findPeak(const std::vector<double>& t, const std::vector<double>& y, bool absolute = true);
+// The same over t0 <= t <= t1 only (e.g. a case's scoring interval); NaN
+// value and time when no sample lies there.
+Peak findPeakIn(const std::vector<double>& t, const std::vector<double>& y, double t0, double t1, bool absolute = true);
 
 struct PeakComparison {
   Peak reference, comparison;

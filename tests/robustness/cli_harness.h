@@ -120,6 +120,7 @@ public:
         fs::remove_all(root_);
         fs::create_directories(root_ / "cases");
         fs::copy(kSourceDir / "models", root_ / "models", fs::copy_options::recursive);
+        fs::copy(kSourceDir / "params", root_ / "params", fs::copy_options::recursive);
     }
     ~ScratchTree() {
         std::error_code ec;
