@@ -24,7 +24,7 @@ if(NECKVAL_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-find_package(Simbody REQUIRED)
+include(cmake/Simbody.cmake)  # Debian's checked Simbody, or the fast one (NECKVAL_FAST_SIMBODY)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -34,14 +34,6 @@ find_package(tomlplusplus REQUIRED)
 add_library(neckval_warnings INTERFACE)
 target_compile_options(neckval_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 
-# Debian's Simbody is built without NDEBUG and some classes change layout
-# with it: everything that includes Simbody is compiled with -UNDEBUG in
-# every build type, or it crashes. Its headers are SYSTEM headers.
-add_library(neckval_simbody INTERFACE)
-target_include_directories(neckval_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
-target_link_libraries(neckval_simbody INTERFACE ${Simbody_LIBRARIES})
-target_compile_options(neckval_simbody INTERFACE -UNDEBUG)
-
 add_subdirectory(src)
 if(NECKVAL_FUZZ)
   add_subdirectory(fuzz)
@@ -50,6 +42,17 @@ endif()
 if(NECKVAL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The start-up check refuses the other build of Simbody (issue 20): the
+  # same binary run on the other library (LD_LIBRARY_PATH comes before the
+  # RUNPATH) must stop with the message and exit 1, not crash. Registered
+  # where the other build exists (CI builds both).
+  if(NECKVAL_OTHER_SIMBODY_LIB_DIR)
+    add_test(NAME simbody_guard_refuses_other_build
+             COMMAND sh -c "LD_LIBRARY_PATH='${NECKVAL_OTHER_SIMBODY_LIB_DIR}' \"$0\" run --help; echo \"exit=$?\""
+                     $<TARGET_FILE:neckval>)
+    set_tests_properties(simbody_guard_refuses_other_build PROPERTIES PASS_REGULAR_EXPRESSION
+      "neckval: error: the Simbody library ${NECKVAL_OTHER_SIMBODY_LIB_DIR}/libSimTKcommon[^ ]* is a [a-z]+ \\([^)]*\\) build, but neckval was compiled for a .*exit=1")
+  endif()
 endif()
 if(NECKVAL_BUILD_BENCH)
   find_package(benchmark QUIET)

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "bench_common.h"
+#include "cli/simbody_guard.h"
 #include "io/spec_io.h"
 
 namespace fs = std::filesystem;
@@ -41,6 +42,12 @@ const CaseSpec* findCase(const std::string& id) {
 }  // namespace neckval::bench
 
 int main(int argc, char** argv) {
+    if (const std::string problem = neckval::checkSimbodyBuild(); !problem.empty()) {
+        std::cerr << "neckval_bench: error: " << problem << "\n";
+        return 1;
+    }
+    // Which Simbody this is, in every output (bench/side_by_side.py reads it).
+    benchmark::AddCustomContext("simbody", neckval::kSimbodyHeadersNdebug ? "release" : "checked");
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
     using namespace neckval::bench;

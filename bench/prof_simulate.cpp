@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "cli/simbody_guard.h"
 #include "io/csv.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
@@ -12,6 +13,10 @@
 
 int main(int argc, char** argv) {
     using namespace neckval;
+    if (const std::string problem = checkSimbodyBuild(); !problem.empty()) {
+        std::fprintf(stderr, "neckval_prof: error: %s\n", problem.c_str());
+        return 1;
+    }
     if (argc < 2) {
         std::fprintf(stderr, "usage: neckval_prof CASE_DIR [N] [VARIANT]\n");
         return 2;

@@ -1,7 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian packages neckval needs, only those missing.
 # Idempotent: on a machine that has them all it changes nothing.
+#   --fast-simbody  also build Debian's simbody source package as Release
+#                   (scripts/build-fast-simbody.sh; skipped when that version
+#                   is already built) for cmake -DNECKVAL_FAST_SIMBODY=ON
 set -euo pipefail
+cd "$(dirname "$0")/.."
+fast=0
+for a in "$@"; do
+  case "$a" in
+    --fast-simbody) fast=1 ;;
+    *) echo "install-deps: unknown option '$a'; expected --fast-simbody" >&2; exit 2 ;;
+  esac
+done
 PACKAGES=(
   cmake g++ make pkg-config
   libsimbody-dev libeigen3-dev          # multibody engine (Simbody 3.7)
@@ -13,16 +24,6 @@ PACKAGES=(
   python3                               # cases/_tools pulse reconstruction scripts
   chromium                              # the report opened in a real browser (tests/robustness/test_browser_report)
 )
-missing=()
-for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
-echo "install-deps: installing ${missing[*]}"
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO="sudo"
-$SUDO apt-get update -qq
-DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+. scripts/apt-missing.sh
+install_missing install-deps "${PACKAGES[@]}"
+[ "$fast" -eq 0 ] || scripts/build-fast-simbody.sh

@@ -5,10 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "cli/simbody_guard.h"
 #include "cli/verbs.h"
 #include "io/version.h"
 
 int main(int argc, char** argv) {
+    // Before any Simbody object exists: a library built with the other
+    // NDEBUG setting has other class layouts and would crash silently.
+    if (const std::string problem = neckval::checkSimbodyBuild(); !problem.empty()) {
+        std::cerr << "neckval: error: " << problem << "\n";
+        return 1;
+    }
     CLI::App app{
         "neckval: runs documented head-neck impact experiments (case folders) on Simbody,\n"
         "scores them against corridors and published targets, and writes plot reports."};
