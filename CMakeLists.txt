@@ -50,8 +50,9 @@ if(NECKVAL_BUILD_TESTS)
     add_test(NAME simbody_guard_refuses_other_build
              COMMAND sh -c "LD_LIBRARY_PATH='${NECKVAL_OTHER_SIMBODY_LIB_DIR}' \"$0\" run --help; echo \"exit=$?\""
                      $<TARGET_FILE:neckval>)
+    string(REGEX REPLACE "([][+.*()^$?|\\])" "\\\\\\1" _other_dir_re "${NECKVAL_OTHER_SIMBODY_LIB_DIR}")
     set_tests_properties(simbody_guard_refuses_other_build PROPERTIES PASS_REGULAR_EXPRESSION
-      "neckval: error: the Simbody library ${NECKVAL_OTHER_SIMBODY_LIB_DIR}/libSimTKcommon[^ ]* is a [a-z]+ \\([^)]*\\) build, but neckval was compiled for a .*exit=1")
+      "neckval: error: the Simbody library ${_other_dir_re}/libSimTKcommon[^ ]* is a [a-z]+ \\([^)]*\\) build, but neckval was compiled for a .*exit=1")
   endif()
 endif()
 if(NECKVAL_BUILD_BENCH)

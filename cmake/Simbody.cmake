@@ -91,6 +91,9 @@ endif()
 if(NECKVAL_FAST_SIMBODY)
   find_path(NECKVAL_OTHER_SIMBODY_LIB_DIR libSimTKcommon.so.${Simbody_VERSION_MAJOR}.${Simbody_VERSION_MINOR}
             PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} NO_DEFAULT_PATH NO_CACHE)
+  if(NECKVAL_OTHER_SIMBODY_LIB_DIR)
+    get_filename_component(NECKVAL_OTHER_SIMBODY_LIB_DIR ${NECKVAL_OTHER_SIMBODY_LIB_DIR} ABSOLUTE)  # no trailing /
+  endif()
 elseif(EXISTS ${_neckval_fast_marker})
   set(NECKVAL_OTHER_SIMBODY_LIB_DIR ${_neckval_fast_prefix}/lib)
 endif()

@@ -26,6 +26,11 @@ prefix="$cache/simbody-${version//:/_}"
 marker="$prefix/neckval-simbody.txt"
 
 if [ "${1:-}" = "--print-prefix" ]; then echo "$prefix"; exit 0; fi
+# One build at a time (CI and a developer may share the cache): wait for
+# another one, then find its result.
+mkdir -p "$cache"
+exec 9>"$cache/simbody.lock"
+flock 9
 if [ -f "$marker" ]; then
   echo "build-fast-simbody: simbody $version (release) already in $prefix"
   exit 0
