@@ -60,6 +60,14 @@ target_include_directories(neckval_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DI
 target_link_libraries(neckval_simbody INTERFACE ${Simbody_LIBRARIES})
 target_compile_options(neckval_simbody INTERFACE ${_neckval_ndebug_flag})
 target_compile_definitions(neckval_simbody INTERFACE NECKVAL_SIMBODY_NDEBUG=${NECKVAL_SIMBODY_NDEBUG})
+if(NECKVAL_FAST_SIMBODY AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positive once NDEBUG lets it inline Rotation's default
+  # constructor: Mat<3,3>::updDiag() is a Vec<3,double,4> view (stride 4
+  # over 9 elements) that it sizes as 12 doubles; -isystem does not hide
+  # warnings raised after inlining. Only in this build: the default build
+  # keeps -Warray-bounds for our code.
+  target_compile_options(neckval_simbody INTERFACE -Wno-array-bounds)
+endif()
 
 # Configure-time check: the library found, as loaded, against the headers
 # compiled with this NDEBUG setting (the test neckval runs at start-up).
