@@ -10,8 +10,8 @@
 #include "io/version.h"
 
 int main(int argc, char** argv) {
-    // Before any Simbody object exists: a library built with the other
-    // NDEBUG setting has other class layouts and would crash silently.
+    // Before any Simbody object exists: on a library built with the other
+    // NDEBUG setting, State's layout differs and code crashes or misreads it.
     if (const std::string problem = neckval::checkSimbodyBuild(); !problem.empty()) {
         std::cerr << "neckval: error: " << problem << "\n";
         return 1;

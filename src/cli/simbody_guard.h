@@ -4,7 +4,9 @@
 // debug-only members m_qVersion.. m_cacheEntryVersions under #ifndef NDEBUG,
 // next to two debug-only member functions the library then exports. Code
 // compiled for one layout on a library of the other indexes State's arrays
-// with the wrong stride and crashes with no message. Two signals from the
+// with the wrong stride: a Simbody program with Measures segfaults (NDEBUG
+// code on Debian's library) or aborts on a bogus Simbody error (the other
+// way round); one that never touches the layout runs on. Two signals from the
 // library that is actually loaded, each compared with our own NDEBUG:
 //  - SimTK_about_<lib>("debug"), the build type each of SimTKcommon,
 //    SimTKmath and SimTKsimbody compiled into itself (About.cpp);
@@ -56,7 +58,7 @@ inline std::string checkSimbodyBuild() {
     const auto refuse = [&](const std::string& file, const std::string& found) {
         return "the Simbody library " + file + " is a " + found + " build, but neckval was compiled for a " +
                describe(kSimbodyHeadersNdebug) +
-               " Simbody: their class layouts differ (a mismatch crashes). Run the neckval built for that "
+               " Simbody: their class layouts differ (a mismatch crashes or misreads State). Run the neckval built for that "
                "library (cmake -DNECKVAL_FAST_SIMBODY=" +
                (kSimbodyHeadersNdebug ? "OFF" : "ON") +
                " links it), or check LD_LIBRARY_PATH / the binary's RUNPATH (README, A faster Simbody)";
