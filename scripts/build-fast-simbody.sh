@@ -21,7 +21,8 @@ cd "$(dirname "$0")/.."
 
 version=$(dpkg-query -W -f='${source:Version}' libsimbody-dev 2>/dev/null || true)
 [ -n "$version" ] || { echo "build-fast-simbody: libsimbody-dev is not installed (run scripts/install-deps.sh first)" >&2; exit 1; }
-cache=${NECKVAL_CACHE_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/neckval}
+home=${HOME:-$(getent passwd "$(id -u)" | cut -d: -f6)}   # CI may run without HOME
+cache=${NECKVAL_CACHE_DIR:-${XDG_CACHE_HOME:-$home/.cache}/neckval}
 prefix="$cache/simbody-${version//:/_}"
 marker="$prefix/neckval-simbody.txt"
 
