@@ -214,7 +214,7 @@ std::vector<BadInput> table() {
          {"--params", kParams}},
         {"variant: params file missing", "run",
          [&](auto, auto c) { edit(C(c), "[variant.sim2]\n", "[variant.sim2]\nparams = \"nofile.toml\"\n"); },
-         {kCase + ":106: variant.sim2.params: 'nofile.toml': cases/biosid-lateral-hnp/nofile.toml not found; expected a parameter-set file"}},
+         {kCase + ":107: variant.sim2.params: 'nofile.toml': cases/biosid-lateral-hnp/nofile.toml not found; expected a parameter-set file"}},
         {"variant: params file made for another model", "run",
          [&](auto r, auto c) {
              writeParams(r, "model = \"biosid-hnp\"", "model = \"dejager-10body\"");
@@ -325,8 +325,8 @@ TEST_P(BadInputTest, OneLineErrorNonZeroExitNothingWritten) {
     EXPECT_TRUE(snapshot(out) == before) << b.name << ": --out folder changed";
     EXPECT_TRUE(snapshot(c) == beforeCase) << b.name << ": case folder changed";
     for (const auto& e : fs::directory_iterator(tree.root()))
-        EXPECT_TRUE(e.path().filename() == "cases" || e.path().filename() == "models" || e.path().filename() == "out" ||
-                    e.path().extension() == ".csv")
+        EXPECT_TRUE(e.path().filename() == "cases" || e.path().filename() == "models" || e.path().filename() == "params" ||
+                    e.path().filename() == "out" || e.path().extension() == ".csv")
             << "left behind: " << e.path();
 
     // The table row (temp paths as written in the docs).

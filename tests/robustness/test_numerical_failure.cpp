@@ -56,10 +56,17 @@ TEST(NumericalFailure, BadVariantFailsAloneAndTheReportSaysSo) {
             }
         EXPECT_TRUE(matched) << v["name"];
     }
+    // The index's verdict table marks the failed variant and only it; the
+    // case page says why.
     const std::string index = readText(tree.root() / "report/index.html");
-    EXPECT_NE(index.find("<td>absurd</td><td class=\"fail\">FAILED</td>"), std::string::npos);
-    EXPECT_NE(index.find("<td>sim2</td><td class=\"pass\">ok</td>"), std::string::npos);
-    EXPECT_NE(index.find("Simulation failed: integrator took more than 5000 steps"), std::string::npos);
+    const auto absurd = index.find("#absurd\">absurd</a>");
+    ASSERT_NE(absurd, std::string::npos) << index.substr(0, 2000);
+    EXPECT_NE(index.substr(absurd, 300).find("<td class=\"FAILED\">simulation FAILED</td>"), std::string::npos);
+    const auto sim2 = index.find("#sim2\">sim2</a>");
+    ASSERT_NE(sim2, std::string::npos);
+    EXPECT_EQ(index.substr(sim2, 300).find("FAILED"), std::string::npos);
+    const std::string page = readText(tree.root() / "report/biosid-lateral-hnp/index.html");
+    EXPECT_NE(page.find("the simulation failed: integrator took more than 5000 steps"), std::string::npos);
     EXPECT_TRUE(fs::exists(tree.root() / "report/biosid-lateral-hnp/sim2/series.csv"));
     EXPECT_FALSE(fs::exists(tree.root() / "report/biosid-lateral-hnp/absurd"));
 }

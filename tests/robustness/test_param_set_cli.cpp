@@ -69,7 +69,7 @@ TEST(ParamSetCli, ParamsChangesTheResultAndTheReportSaysWhichSet) {
     EXPECT_GT(ra, 0.999);
     EXPECT_LT(rb, 0.99);
     EXPECT_EQ(jb["scores"], jv["scores"]);  // --params and the variant's params: the same model
-    EXPECT_NE(readText(tree.root() / "b" / "index.html").find("Parameter set <code>models/p.toml</code>"), std::string::npos);
+    EXPECT_NE(readText(tree.root() / "b" / "biosid-lateral-hnp" / "index.html").find("Parameter set <code>models/p.toml</code>"), std::string::npos);
 }
 
 }  // namespace
