@@ -77,9 +77,17 @@ TEST(BrowserReport, EveryPageLoadsCleanWithEveryPictureAndLink) {
     Browser b(out / ".profile");
     const int pages = checkEveryPage(b, out, "report");
     EXPECT_GE(pages, 1);
-    // The first screen a person sees, kept as it renders at 1400 x 1000.
+    // The first screen a person sees, kept as it renders at 1400 x 1000: the
+    // verdict table comes first (only the title above it), on that screen.
     b.navigate("file://" + (out / "index.html").string());
     b.screenshot(kShots / "index.png");
+    const auto first = b.evaluate(
+        "(() => { const e = document.body.firstElementChild.nextElementSibling;"
+        " return [e.tagName, e.querySelector('th') ? Array.from(e.querySelectorAll('th')).map(t => t.innerText).join('|') : '',"
+        " e.getBoundingClientRect().top]; })()");
+    EXPECT_EQ(first[0].get<std::string>(), "TABLE") << "the verdict table is the first thing below the title";
+    EXPECT_NE(first[1].get<std::string>().find("verdict"), std::string::npos) << first[1];
+    EXPECT_LT(first[2].get<double>(), 200.0) << "the verdict table starts within the first screen";
     std::printf("%d report pages checked; screenshots in %s\n", pages, kShots.c_str());
     fs::remove_all(out);
 }
