@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -168,12 +169,15 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
         std::vector<const CaseResult*> cases;
         std::vector<std::string> variants;
         for (const CaseResult* c : s.cases)
-            if (c->spec.series == name) {
-                cases.push_back(c);
-                for (const auto& v : c->variants)
-                    if (std::find(variants.begin(), variants.end(), safeName(v.variant)) == variants.end())
-                        variants.push_back(safeName(v.variant));
-            }
+            if (c->spec.series == name) cases.push_back(c);
+        // Lowest severity first ("8 g" before "12 g": by the leading number).
+        std::stable_sort(cases.begin(), cases.end(), [](const CaseResult* a, const CaseResult* b) {
+            return std::atof(a->spec.severity.c_str()) < std::atof(b->spec.severity.c_str());
+        });
+        for (const CaseResult* c : cases)
+            for (const auto& v : c->variants)
+                if (std::find(variants.begin(), variants.end(), safeName(v.variant)) == variants.end())
+                    variants.push_back(safeName(v.variant));
         h << "<h2>Severity series: " << esc(name) << "</h2>\n<table><tr><th>severity</th><th>channel</th>";
         for (const auto& vn : variants) h << "<th>R: " << esc(vn) << "</th>";
         h << "<th>human ceiling R <small>(each run vs the others' mean: mean, range)</small></th></tr>\n";
@@ -201,7 +205,7 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
         }
         h << "</table>\n<table><tr><th>severity</th><th>peak</th>";
         for (const auto& vn : variants) h << "<th>" << esc(vn) << "</th>";
-        h << "<th>measured runs' peaks (min&ndash;max, n)</th></tr>\n<tr><td colspan=\"99\"><small>peak: the value of "
+        h << "<th>measured runs' peaks (lowest to highest)</th></tr>\n<tr><td colspan=\"99\"><small>peak: the value of "
              "largest magnitude in the scoring interval, sign kept; green inside the runs' range, red outside</small></td></tr>\n";
         for (const CaseResult* c : cases)
             for (const auto& chName : c->spec.series_peaks) {
@@ -226,7 +230,7 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                         }
                     h << "<td>" << cell << "</td>";
                 }
-                h << "<td>" << (n ? fmt::format("{:.4g}&ndash;{:.4g}, {}", lo, hi, n) : std::string("no runs (blind)")) << "</td></tr>\n";
+                h << "<td>" << (n ? fmt::format("{:.4g} to {:.4g}, {} runs", lo, hi, n) : std::string("no runs (blind)")) << "</td></tr>\n";
             }
         h << "</table>\n";
     }
