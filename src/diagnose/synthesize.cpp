@@ -123,6 +123,13 @@ SynthesizeResult synthesizeCase(const CaseSpec& original, const SynthesizeReques
     const fs::path modelAbs = fs::absolute(fs::path(cs.dir) / cs.model_file).lexically_normal();
     tbl["case"].as_table()->insert_or_assign("model", modelAbs.string());
     tbl["case"].as_table()->insert_or_assign("id", cs.id + "-synthetic");
+    // A variant's parameter-set file, like the model, is named relative to
+    // the case folder: made absolute, it still loads from the copy.
+    if (auto* vars = tbl["variant"].as_table())
+        for (auto& [name, node] : *vars)
+            if (auto* v = node.as_table())
+                if (auto p = v->get_as<std::string>("params"))
+                    v->insert_or_assign("params", fs::absolute(fs::path(cs.dir) / p->get()).lexically_normal().string());
     toml::table ref;
     ref.insert("file", "reference/synthetic.csv");
     ref.insert("label", "synthetic (hidden effect, noise " + std::to_string(static_cast<int>(req.noise_db)) + " dB)");
