@@ -242,13 +242,27 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
     std::ostringstream h;
     h << pageHead("neckval validation report");
     int variants = 0, failing = 0;
-    for (const CaseResult* c : s.cases)
+    // One line above the table: which cases fail their gating checks (or
+    // could not run), so a person sees it on the first screen.
+    std::string failingCases;
+    for (const auto& f : s.failed_cases)
+        failingCases += (failingCases.empty() ? "" : "; ") + fs::path(f.dir).filename().string() + " (could not be loaded)";
+    for (const CaseResult* c : s.cases) {
+        int n = 0, bad = 0;
         for (const auto& v : c->variants) {
-            ++variants;
+            ++variants, ++n;
             const std::string st = calcVerdict(*c, v).status;
-            failing += st == "fail" || st == "FAILED";
+            if (st == "fail" || st == "FAILED") ++bad;
         }
-    h << "<h1>neckval validation report</h1>\n"
+        failing += bad;
+        if (bad) failingCases += (failingCases.empty() ? "" : "; ") + fmt::format("{} ({} of {} variants)", c->spec.id, bad, n);
+    }
+    h << "<h1>neckval validation report</h1>\n<p class=\"" << (failingCases.empty() ? "pass" : "fail") << "\">"
+      << (failingCases.empty() ? std::string("Every gating check passes.")
+                               : "Gating checks fail or a simulation failed in: " + esc(failingCases) +
+                                     ". The why column says which; cases without gating checks are scored or "
+                                     "monitored only.")
+      << "</p>\n"
       << "<table><tr><th>case</th>" << std::string(kVerdictHeader).substr(4);
     for (const auto& f : s.failed_cases)
         h << "<tr><td>" << esc(fs::path(f.dir).filename().string()) << "</td><td>&ndash;</td><td>&ndash;</td>"

@@ -81,13 +81,18 @@ TEST(BrowserReport, EveryPageLoadsCleanWithEveryPictureAndLink) {
     // verdict table comes first (only the title above it), on that screen.
     b.navigate("file://" + (out / "index.html").string());
     b.screenshot(kShots / "index.png");
+    // Below the title: the line naming the failing cases, then the verdict
+    // table, both on the first screen.
     const auto first = b.evaluate(
-        "(() => { const e = document.body.firstElementChild.nextElementSibling;"
-        " return [e.tagName, e.querySelector('th') ? Array.from(e.querySelectorAll('th')).map(t => t.innerText).join('|') : '',"
+        "(() => { const p = document.body.firstElementChild.nextElementSibling; const e = p.nextElementSibling;"
+        " return [p.tagName, p.innerText, e.tagName, Array.from(e.querySelectorAll('th')).map(t => t.innerText).join('|'),"
         " e.getBoundingClientRect().top]; })()");
-    EXPECT_EQ(first[0].get<std::string>(), "TABLE") << "the verdict table is the first thing below the title";
-    EXPECT_NE(first[1].get<std::string>().find("verdict"), std::string::npos) << first[1];
-    EXPECT_LT(first[2].get<double>(), 200.0) << "the verdict table starts within the first screen";
+    EXPECT_EQ(first[0].get<std::string>(), "P");
+    EXPECT_NE(first[1].get<std::string>().find("Gating checks fail"), std::string::npos) << first[1];
+    EXPECT_NE(first[1].get<std::string>().find("part572-hybrid2-hnp"), std::string::npos) << first[1];
+    EXPECT_EQ(first[2].get<std::string>(), "TABLE") << "the verdict table comes next";
+    EXPECT_NE(first[3].get<std::string>().find("verdict"), std::string::npos) << first[3];
+    EXPECT_LT(first[4].get<double>(), 300.0) << "the verdict table starts within the first screen";
     std::printf("%d report pages checked; screenshots in %s\n", pages, kShots.c_str());
     fs::remove_all(out);
 }
