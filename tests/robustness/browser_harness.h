@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -221,15 +222,17 @@ private:
             return -1;
         };
         std::string out;
-        int bits = 0, acc = 0;
+        int bits = 0;
+        std::uint32_t acc = 0;  // at most 14 bits held: the ones not yet emitted
         for (char c : in) {
             const int v = val(c);
             if (v < 0) continue;
-            acc = (acc << 6) | v;
+            acc = (acc << 6) | static_cast<std::uint32_t>(v);
             bits += 6;
             if (bits >= 8) {
                 bits -= 8;
-                out.push_back(static_cast<char>((acc >> bits) & 0xff));
+                out.push_back(static_cast<char>((acc >> bits) & 0xffu));
+                acc &= (1u << bits) - 1u;
             }
         }
         return out;
