@@ -7,6 +7,8 @@
 #include <mutex>
 #include <random>
 
+#include <fmt/format.h>
+
 #include "io/parallel.h"
 #include "io/spec_io.h"
 #include "io/units.h"
@@ -421,6 +423,22 @@ void DiagnosisContext::compareModels(ModelCandidate& nom, ModelCandidate& rec, s
         c.d_bic = c.bic - rec.bic;
         c.d_aicc = c.aicc - rec.aicc;
     }
+    auto change = [&](const ModelCandidate& c) {
+        if (!c.fit.best.ok || !rec.fit.best.ok) return static_cast<double>(NAN);
+        double sum = 0, wsum = 0;
+        for (size_t ch = 0; ch < nc; ++ch) {
+            double ss = 0;
+            for (size_t k = 0; k < N; ++k) {
+                const double d = (c.fit.best.sim[ch][k] - rec.fit.best.sim[ch][k]) / T.scale[ch];
+                ss += d * d;
+            }
+            sum += T.weight[ch] * ss / static_cast<double>(N);
+            wsum += T.weight[ch];
+        }
+        return std::sqrt(sum / wsum);
+    };
+    nom.change_vs_recalibrate = change(nom);
+    for (auto& c : eff) c.change_vs_recalibrate = change(c);
     {
         double minB = std::min(nom.bic, rec.bic);
         for (const auto& c : eff) minB = std::min(minB, c.bic);
@@ -477,8 +495,10 @@ void DiagnosisContext::findThreshold(const ModelCandidate& rec, DiagnosisResult&
     }
 }
 
+}  // namespace
+
 // Step 5b: the verdict; returns the effects ranked by BIC (pairs that do
-// not earn their second effect left out).
+// not earn their second effect left out, effects below the floor too).
 std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
                                                  const std::vector<ModelCandidate>& eff, DiagnosisResult& R) {
     // A pair must beat each of its two effects alone by the threshold, as an
@@ -491,10 +511,23 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
             if ((s.id == c.id.substr(0, plus) || s.id == c.id.substr(plus + 1)) && c.bic > s.bic - R.threshold) return false;
         return true;
     };
-    std::vector<const ModelCandidate*> ranked;
+    // An effect that adds less than the floor to the recalibrated curves is
+    // not named, whatever its BIC: the likelihood assumes zero-mean noise,
+    // and an offset or drift of that size in the record (1-2 % of RMS) buys
+    // a flexible effect a BIC gain (BioSID truth seed 94718: stiffness_decay
+    // adding 0.8 % to a pure rescaling, Delta BIC -13). Named effects in the
+    // hidden-effect tests add 6-83 %.
+    std::vector<const ModelCandidate*> ranked, small;
     for (const auto& c : eff)
-        if (pairEarns(c)) ranked.push_back(&c);
-    std::sort(ranked.begin(), ranked.end(), [](auto* a, auto* b) { return a->bic < b->bic; });
+        if (pairEarns(c)) (c.change_vs_recalibrate >= R.min_change ? ranked : small).push_back(&c);
+    auto byBic = [](auto* a, auto* b) { return a->bic < b->bic; };
+    std::sort(ranked.begin(), ranked.end(), byBic);
+    std::sort(small.begin(), small.end(), byBic);
+    const ModelCandidate* floored = nullptr;
+    if (!small.empty() && -small[0]->d_bic > R.threshold && (ranked.empty() || small[0]->bic < ranked[0]->bic)) {
+        floored = small[0];
+        R.below_floor = floored->id;
+    }
     if (!ranked.empty() && -ranked[0]->d_bic > R.threshold && ranked[0]->d_aicc < 0) {
         R.verdict = ranked[0]->id;
         R.confidence = ranked[0]->weight;
@@ -511,8 +544,17 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
     } else if (nom.d_bic > R.threshold) {
         R.verdict = "recalibrate";
         R.best_id = "recalibrate";
+        // An effect below the floor is, to this verdict, the recalibration
+        // with a negligible extra: its BIC weight counts for it.
         R.confidence = rec.weight;
+        for (const auto* c : small) R.confidence += c->weight;
         R.verdict_text = "recalibrate: the structure fits once the free parameters are refitted; no effect improves it by the threshold";
+        if (floored)
+            R.verdict_text = fmt::format(
+                "recalibrate: the structure fits once the free parameters are refitted; no effect both improves it by "
+                "the threshold and adds {:.0f} % of the channels' RMS to it ({} passes the threshold but adds "
+                "{:.1f} %: it may be fitting the record's offset or drift)",
+                100 * R.min_change, floored->id, 100 * floored->change_vs_recalibrate);
         if (!R.mimicked.empty()) {
             R.verdict_text += ". The compared channels cannot tell a recalibration from";
             for (size_t i = 0; i < R.mimicked.size(); ++i) R.verdict_text += (i ? ", " : " ") + R.mimicked[i].id;
@@ -526,6 +568,8 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
     }
     return ranked;
 }
+
+namespace {
 
 // Step 6a, one residual: RMS per phase, Ljung-Box whiteness, cross-correlation with the input.
 ResidualStats testResidual(const FitTarget& T, const std::vector<double>& input, const std::vector<double>& r,
@@ -747,6 +791,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     R.variant = variant;
     R.reference_label = reference_label;
     R.target = makeFitTarget(cs, ref_t, ref_channels);
+    R.min_change = cs.diagnosis.min_change;
     const ModelSpec nominal = cs.modelFor(variant);
     const BaseDrive drive = loadDrive(cs);  // once: every fit below runs on it
     const auto freeParams = findFreeParams(cs, nominal);
@@ -793,7 +838,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["case"] = r.case_id;
     j["variant"] = r.variant;
     j["reference"] = r.reference_label;
-    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"threshold_source", r.threshold_source}};
+    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"threshold_source", r.threshold_source}};
     if (!r.held_out.best.empty()) {
         json ho = json::array();
         for (const auto& h : r.held_out.scores) ho.push_back({{"id", h.id}, {"minus2logL", num(h.m2logL)}, {"weight", num(h.weight)}});
@@ -818,7 +863,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
         json params = json::array();
         for (size_t i = 0; i < c->fit.x.size(); ++i)
             params.push_back({{"name", c->fit.names[i]}, {"value", num(c->fit.x[i])}, {"se", num(c->fit.se[i])}, {"ci95", {num(c->fit.x[i] - 1.96 * c->fit.se[i]), num(c->fit.x[i] + 1.96 * c->fit.se[i])}}, {"unit", c->fit.units[i]}, {"meaning", i < c->fit.meanings.size() ? c->fit.meanings[i] : std::string()}, {"at_bound", i < c->fit.at_bound.size() && c->fit.at_bound[i]}});
-        cands.push_back({{"id", c->id}, {"title", c->title}, {"cause", c->cause}, {"k", c->k}, {"objective", num(c->fit.best.objective)}, {"ok", c->fit.best.ok}, {"minus2logL", num(c->m2logL)}, {"aicc", num(c->aicc)}, {"bic", num(c->bic)}, {"delta_bic_vs_recalibrate", num(c->d_bic)}, {"delta_aicc_vs_recalibrate", num(c->d_aicc)}, {"bic_weight", num(c->weight)}, {"evaluations", c->fit.evaluations}, {"parameters", params}});
+        cands.push_back({{"id", c->id}, {"title", c->title}, {"cause", c->cause}, {"k", c->k}, {"objective", num(c->fit.best.objective)}, {"ok", c->fit.best.ok}, {"minus2logL", num(c->m2logL)}, {"aicc", num(c->aicc)}, {"bic", num(c->bic)}, {"delta_bic_vs_recalibrate", num(c->d_bic)}, {"delta_aicc_vs_recalibrate", num(c->d_aicc)}, {"bic_weight", num(c->weight)}, {"change_vs_recalibrate", num(c->change_vs_recalibrate)}, {"evaluations", c->fit.evaluations}, {"parameters", params}});
     }
     j["ranked_models"] = cands;
     j["not_applicable"] = r.skipped;

@@ -24,7 +24,10 @@
 //     recalibration beats the nominal model by the threshold; else "none"
 //     when the nominal residuals look like noise (Ljung-Box white in most
 //     channels), or "unexplained" when they are structured but nothing in
-//     the catalog earns its parameters;
+//     the catalog earns its parameters. An effect is named only if it
+//     also adds at least [diagnosis] min_change (default 2 %) of the
+//     channels' RMS to the recalibrated curves: smaller gains may be
+//     fitting an offset or drift the Gaussian likelihood does not model;
 //  6. evidence: residuals per channel and phase (RMS, Ljung-Box whiteness,
 //     cross-correlation with the input), sliding-window re-estimation of
 //     the free parameters with a constancy test and a breakpoint estimate.
@@ -68,6 +71,9 @@ struct ModelCandidate {
     double m2logL = 0, aicc = 0, bic = 0;
     double d_bic = 0, d_aicc = 0;  // against recalibrate
     double weight = 0;             // BIC model weight among the candidates
+    // RMS of (this fit's curves - the recalibrated fit's) over the compared
+    // channels, each relative to its reference RMS: what the effect adds.
+    double change_vs_recalibrate = 0;
 };
 
 struct WindowEstimate {
@@ -134,6 +140,8 @@ struct DiagnosisResult {
     std::vector<double> n_eff;               // per channel
     double se_inflation = 1;                 // standard errors scaled by sqrt(N / N_eff) (>= 1)
     double threshold = 10;
+    double min_change = 0.02;  // the case's floor on what a named effect adds (DiagnosisSpec::min_change)
+    std::string below_floor;   // the best effect by BIC when it passed the threshold but not the floor
     std::string threshold_source;
     std::string verdict, verdict_text;  // "none" | "recalibrate" | effect id | "ambiguous"
     std::vector<std::string> ambiguous_with;
@@ -154,6 +162,13 @@ struct DiagnosisResult {
     long integrator_evaluations = 0;  // derivative evaluations over them
     double simulated_seconds = 0;
 };
+
+// Step 5 of diagnose(), exposed for its unit test: sets R.verdict,
+// verdict_text, confidence, best_id, ambiguous_with and below_floor from the
+// scored candidates (d_bic, d_aicc, weight, change_vs_recalibrate set) and
+// R.threshold, R.min_change; returns the effects that may be named, by BIC.
+std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
+                                                 const std::vector<ModelCandidate>& eff, DiagnosisResult& R);
 
 MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
                         const std::string& id, const std::vector<EffectParam>& params);

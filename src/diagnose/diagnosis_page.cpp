@@ -26,8 +26,8 @@ std::string esc(const std::string& s) {
 }
 
 // A number of diagnosis.json, or "nan" where it holds null.
-std::string orNan(const nlohmann::json& v, const char* spec) {
-    return fmt::format(fmt::runtime(spec), v.is_null() ? NAN : v.get<double>());
+std::string orNan(const nlohmann::json& v, const char* spec, double factor = 1) {
+    return fmt::format(fmt::runtime(spec), v.is_null() ? NAN : factor * v.get<double>());
 }
 
 // The best model's parameters as a user applies them: unit, meaning,
@@ -117,7 +117,7 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
                          r.score_after[i].second - r.score_before[i].second);
     }
     h << "</table>\n<h2>Ranked models</h2><table><tr><th>model</th><th>k</th><th>&Delta;BIC vs recalibrate</th><th>&Delta;AICc</th>"
-         "<th>BIC weight</th><th>fitted parameters (95 % interval)</th><th>cause</th></tr>";
+         "<th>BIC weight</th><th>adds (% of RMS)</th><th>fitted parameters (95 % interval)</th><th>cause</th></tr>";
     for (const auto& c : j["ranked_models"]) {
         std::string ps;
         for (const auto& p : c["parameters"]) {
@@ -127,9 +127,11 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
                 ps += fmt::format(" ({:.4g} .. {:.4g})", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
             ps += " " + p["unit"].get<std::string>() + "<br>";
         }
-        h << fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", c["id"].get<std::string>(),
+        const bool isRec = c["id"] == "recalibrate";
+        h << fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>", c["id"].get<std::string>(),
                          c["k"].get<int>(), orNan(c["delta_bic_vs_recalibrate"], "{:.1f}"),
-                         orNan(c["delta_aicc_vs_recalibrate"], "{:.1f}"), orNan(c["bic_weight"], "{:.3f}"))
+                         orNan(c["delta_aicc_vs_recalibrate"], "{:.1f}"), orNan(c["bic_weight"], "{:.3f}"),
+                         isRec ? std::string("-") : orNan(c["change_vs_recalibrate"], "{:.1f}", 100))
           << "<td>" << ps << "</td><td>" << esc(c["cause"].get<std::string>()) << "</td></tr>\n";
     }
     h << "</table>\n";

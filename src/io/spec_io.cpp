@@ -582,7 +582,7 @@ std::vector<FreeParamSpec> readFreeParams(const Tbl& t, const CaseSpec& cs) {
 
 // [diagnosis]: free parameters and what the effects act on (docs/case-format.md).
 void readDiagnosis(const Tbl& d, CaseSpec& cs) {
-    d.allowOnly({"free", "joints", "upper_joint", "head_body", "noise_db", "axial_compliance_variant",
+    d.allowOnly({"free", "joints", "upper_joint", "head_body", "noise_db", "min_change", "axial_compliance_variant",
                  "axial_compliance_free", "stiffness_params", "damping_params", "base_rotation"});
     for (const char* key : {"stiffness_params", "damping_params"}) {
         auto& list = std::string(key) == "stiffness_params" ? cs.diagnosis.stiffness_params : cs.diagnosis.damping_params;
@@ -599,6 +599,8 @@ void readDiagnosis(const Tbl& d, CaseSpec& cs) {
         d.fail("upper_joint", "'" + ds.upper_joint + "' names no joint of model " + cs.model.id);
     ds.head_body = d.str("head_body", false, "head");
     ds.noise_db = d.num("noise_db", false, 30);
+    ds.min_change = d.num("min_change", false, 0.02);
+    if (!(ds.min_change >= 0 && ds.min_change < 1)) d.fail("min_change", "expected a fraction of the channel RMS in [0, 1)");
     ds.structural_axial = d.str("axial_compliance_variant", false);
     ds.structural_free = splitList(d.str("axial_compliance_free", false));
     if (!ds.structural_axial.empty()) {

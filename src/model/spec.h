@@ -290,8 +290,13 @@ struct DiagnosisSpec {
     std::string upper_joint;                                    // joint of the head (upper_joint_compliance)
     std::string head_body = "head";                             // body for added_head_mass
     double noise_db = 30;                                       // the case's noise model: white, SNR in dB
-    std::string structural_axial;                               // variant that adds a slip joint (axial_compliance)
-    std::vector<std::string> structural_free;                   // its free parameters (model parameter names)
+    // The smallest change an effect must add to the recalibrated curves
+    // (RMS, relative to each channel's reference RMS) to be named: below it
+    // the effect may be fitting the record's systematic errors (zero offset,
+    // drift), which the likelihood does not model. Assumed default 2 %.
+    double min_change = 0.02;
+    std::string structural_axial;              // variant that adds a slip joint (axial_compliance)
+    std::vector<std::string> structural_free;  // its free parameters (model parameter names)
     // base_rotation: a measured rotation of the base about lab y, as an
     // angular acceleration (SI) on its own time grid, about the origin of
     // `base_rotation_pivot` (a body rigidly fixed to the base).

@@ -8,9 +8,10 @@ neckval_add_test(test_calibration test_calibration.cpp LIBS neckval_diagnose)
 neckval_add_test(test_hidden_base_rotation test_hidden_base_rotation.cpp LIBS neckval_diagnose
                  PROPERTIES LABELS slow TIMEOUT 1800)
 neckval_add_test(test_diagnosis_page test_diagnosis_page.cpp LIBS neckval_diagnose)
+neckval_add_test(test_verdict test_verdict.cpp LIBS neckval_diagnose)
 neckval_add_test(test_check_case test_check_case.cpp LIBS neckval_diagnose)
 # Issue 15: the independent truth generator and a 2-draw CI subset of
-# bench/truth_bench (rotating seed, printed); about 2 diagnoses.
+# bench/truth_bench (a fixed seed; NECKVAL_TRUTH_SEED tries another); about 2 diagnoses.
 neckval_add_test(test_truth_draws test_truth_draws.cpp LIBS neckval_truth_trial PROPERTIES LABELS truth TIMEOUT 900)
 neckval_add_test(test_effects_living test_effects_living.cpp LIBS neckval_diagnose neckval_io)
 # neckval diagnose on a sparse digitised reference (about 40 s of CPU).

@@ -37,6 +37,7 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
           {"delta_bic_vs_recalibrate", -12.34},
           {"delta_aicc_vs_recalibrate", nullptr},
           {"bic_weight", 0.88},
+          {"change_vs_recalibrate", 0.0456},
           {"cause", "energy lost"},
           {"parameters", nlohmann::json::array({{{"name", "ratio"}, {"value", 0.7}, {"se", 0.01}, {"ci95", {0.68, 0.72}}, {"unit", "1"}}})}}});
     j["mimicked_by_recalibration"] = nlohmann::json::array({{{"effect", "time_offset"}, {"unexplained_fraction", 0.031}}});
@@ -50,7 +51,7 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     EXPECT_NE(page.find("(BIC weight 0.88; threshold 0.75"), std::string::npos) << page;
     EXPECT_NE(page.find(" simulations, 21.0 s.</p>"), std::string::npos) << page;
     EXPECT_NE(page.find("<td>hn_moment</td><td>0.612</td><td>0.934</td><td>+0.322</td>"), std::string::npos) << page;
-    EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td>"), std::string::npos) << page;
+    EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td><td>4.6</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("ratio = 0.7 (0.68 .. 0.72) 1<br>"), std::string::npos) << page;
     EXPECT_NE(page.find("time_offset (3.1 % left); "), std::string::npos) << page;
 }

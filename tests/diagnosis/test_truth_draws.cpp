@@ -12,16 +12,15 @@
 // a stop on HN, v|v| damping on the pins, a head inertia change) have no
 // catalog effect at all (truth/draw.cpp states each).
 //
-// The CI subset's seed rotates per run (the time) and is printed; rerun a
-// failing one with NECKVAL_TRUTH_SEED=S build/tests/diagnosis/test_truth_draws.
-// The full sweep with rates is bench/truth_bench.cpp.
+// The CI subset's seed is fixed (the suite is deterministic); another is
+// tried with NECKVAL_TRUTH_SEED=S build/tests/diagnosis/test_truth_draws, and
+// many with bench/truth_bench.cpp (--seed), which measures the rates.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <random>
 
 #include "io/spec_io.h"
@@ -138,18 +137,22 @@ TEST(IndependentTruth, OffsetAndDriftSurviveTheFilter) {
     EXPECT_NEAR(std::abs(x.back() - x.front()), 0.04, 2e-3);  // drift 2 % of 2 over the record
 }
 
-// The CI subset: two bench draws from a rotating seed, one in-catalog and
-// one effect-free, parameter-only or out-of-catalog, with the lab noise
-// model. Asserted per draw, the two rare-event targets: no draw
+// The CI subset: two bench draws from one seed, one in-catalog and one
+// effect-free, parameter-only or out-of-catalog, with the lab noise model.
+// Seed 94718 is the draw that a clock seed found failing (2026-12-21): a
+// pure rescaling (stiffness x 1.48, damping x 0.91, 34.6 dB AR(1), offset
+// and drift 0.8-0.9 % of RMS) named stiffness_decay at confidence 0.93,
+// the effect adding 0.8 % of RMS; the min_change floor made it recalibrate.
+// Its in-catalog draw is a time offset. Asserted per draw, the two rare-event targets: no draw
 // gets a wrong effect named with confidence >= 0.95 (target <= 2 % of
 // draws), an effect-free or parameter-only draw gets no effect named
 // (<= 5 %). Whether an in-catalog draw is named top-1 (target 90 %) and an
 // out-of-catalog one left unnamed (80 %) is printed, not asserted: two
 // draws cannot measure those rates, and bench/truth_bench measured them
 // below target (bench/README.md).
-TEST(TruthDraws, RotatingSeedSubset) {
+TEST(TruthDraws, FixedSeedSubset) {
     const char* env = std::getenv("NECKVAL_TRUTH_SEED");
-    const unsigned long seed = env ? std::strtoul(env, nullptr, 10) : static_cast<unsigned long>(std::time(nullptr)) % 100000;
+    const unsigned long seed = env ? std::strtoul(env, nullptr, 10) : 94718ul;
     std::printf(
         "truth seed %lu; rerun: NECKVAL_TRUTH_SEED=%lu build/tests/diagnosis/test_truth_draws "
         "--gtest_filter=TruthDraws.*\n",

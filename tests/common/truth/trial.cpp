@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <random>
 
 #include "diagnose/diagnose.h"
@@ -91,6 +93,11 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq) {
     const auto t0 = std::chrono::steady_clock::now();
     const DiagnosisResult r = diagnose(cs, cs.default_variant, ref.t, ref.channels, "truth", opt);
     o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // A failing draw is read from its whole diagnosis (every candidate's fit
+    // and BIC): NECKVAL_TRUTH_DUMP=DIR writes it as DIR/truth_SEED_INDEX.json.
+    if (const char* dir = std::getenv("NECKVAL_TRUTH_DUMP"))
+        std::ofstream(std::string(dir) + "/truth_" + std::to_string(rq.seed) + "_" + std::to_string(rq.index) + ".json")
+            << toJson(r, cs).dump(1) << "\n";
     o.ambiguous_with = r.ambiguous_with;
     setVerdict(o, r.verdict, r.confidence);
     const bool checked = !r.held_out.verdict_before.empty();
