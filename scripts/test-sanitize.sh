@@ -23,6 +23,14 @@
 # tests and the NBDL cases): the per-case regressions, the hidden-effect
 # draws, the MPI sweep (its OpenMPI allocations are suppressed by library
 # name, tests/perf_determinism/lsan-openmpi.supp). Extra arguments go to ctest.
+# Left out too, to keep CI well inside its 90 min (stop 14's CI took 61 min;
+# times under ASan at load 2-3 in docs/ci.md), each repeating code that
+# runs here in another test: the hidden-effect draws after the first of
+# each case (every diagnosis fits every catalog effect, so the first draw
+# runs all of the effect and fitting code; the others differ only in data,
+# 460 s), the truth-draw subset (the same diagnosis on the independent
+# generator, 139 s) and the browser tests (Chromium is not instrumented;
+# the pages it loads are written under ASan by full_run, 85 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export ASAN_OPTIONS=detect_container_overflow=0:halt_on_error=1:abort_on_error=0:detect_leaks=1
@@ -32,4 +40,5 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_REL
   > build-asan.configure.log 2>&1 || { cat build-asan.configure.log; exit 1; }
 cmake --build build-asan -j"$(nproc)"
 cd build-asan
-ctest --output-on-failure -j"$(nproc)" -LE "^(slow|case_determinism)$" "$@"
+repeats='^(BiosidDraws/HiddenEffect\.DiagnosisNamesTheHiddenEffect/[1-9]|VdtDraws/HiddenEffectVdt\.DiagnosisNamesTheHiddenEffect/[1-9]|TruthDraws\..*|BrowserReport\..*)$'
+ctest --output-on-failure -j"$(nproc)" -LE "^(slow|case_determinism)$" -E "$repeats" "$@"
