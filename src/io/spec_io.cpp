@@ -955,9 +955,12 @@ CaseSpec loadCase(const std::string& case_dir) {
     if (top.has("injury")) readInjury(top.sub("injury"), cs);
     for (const Tbl& rt : top.arrayOfTables("requirement", false)) {
         RequirementSpec r;
-        rt.allowOnly({"id", "kind", "channel", "other_channel", "text", "level", "time",
-                      "time_tol", "value", "value_tol", "lo", "hi", "window", "variants", "provenance",
-                      "role", "role_reason", "direction"});
+        // The common keys and every kind's fields (model/requirement_kinds.h).
+        std::set<std::string> keys{"id", "kind", "channel", "other_channel", "text",
+                                   "variants", "role", "role_reason", "direction", "provenance"};
+        for (const auto& k : getRequirementKindTable())
+            for (const auto& f : k.fields) keys.insert(f.key);
+        rt.allowOnly(keys);
         r.variants = rt.strings("variants");
         r.id = rt.str("id");
         r.kind = rt.str("kind");

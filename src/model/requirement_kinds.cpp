@@ -61,6 +61,59 @@ std::vector<RequirementKindInfo> makeTable() {
         return {};
     };
     t.push_back(hic);
+    // A deceleration pulse's corridor, 49 CFR 572.7(c)(3)(ii): t1 where the
+    // rising curve first crosses the low level, t2 where it first crosses
+    // the high level, t3 where the decaying curve last crosses the high
+    // level, t4 where the decaying curve first crosses the low level (after
+    // t3). Read at channel class `cfc` (SAE J211-1 App. C; 0: as simulated).
+    const RequirementFieldInfo low{"low_level", F::channel, &R::low_level, "the lower level (t1, t4)"},
+        high{"high_level", F::channel, &R::high_level, "the upper level (t2, t3)"},
+        cfc{"cfc", F::number, &R::cfc, "the channel class the pulse is read at (0: unfiltered)"},
+        lo_t{"lo", F::time, &R::lo, "the shortest allowed interval"},
+        hi_t{"hi", F::time, &R::hi, "the longest allowed interval"};
+    auto pulseKind = [&](std::string kind, std::string passes_when, std::vector<RequirementFieldInfo> fields) {
+        bool has_low = false, has_lo = false;
+        for (const auto& f : fields) has_low |= f.key == "low_level", has_lo |= f.key == "lo";
+        RequirementKindInfo k = kindOf(std::move(kind), std::move(passes_when), std::move(fields));
+        k.check_values = [has_low, has_lo](const R& r) -> std::pair<std::string, std::string> {
+            if (r.cfc != 0 && r.cfc != 60 && r.cfc != 180 && r.cfc != 600 && r.cfc != 1000)
+                return {"cfc", "must be 0 (unfiltered), 60, 180, 600 or 1000 (an SAE J211 channel class)"};
+            if (!(r.high_level > 0)) return {"high_level", "must be > 0 (a deceleration level)"};
+            if (has_low && !(r.low_level > 0 && r.low_level < r.high_level))
+                return {"low_level", "must be > 0 and below high_level"};
+            if (has_lo && r.lo > r.hi) return {"hi", "must not be below lo"};
+            return {};
+        };
+        return k;
+    };
+    t.push_back(pulseKind("pulse_rise",
+                          "t2 - t1 <= hi: t1, t2 the first rising crossings of `low_level` and `high_level` "
+                          "(572.7(c)(3))",
+                          {low, high, hi_t, cfc}));
+    t.push_back(pulseKind("pulse_dwell", "lo <= t3 - t2 <= hi: t3 the last falling crossing of `high_level`",
+                          {high, lo_t, hi_t, cfc}));
+    t.push_back(pulseKind("pulse_fall", "t4 - t3 <= hi: t4 the first falling crossing of `low_level` after t3",
+                          {low, high, hi_t, cfc}));
+    t.push_back(pulseKind("pulse_mean", "lo <= the channel's mean over t2..t3 <= hi",
+                          {high, {"lo", F::channel, &R::lo, "the lowest allowed mean"}, {"hi", F::channel, &R::hi, "the highest allowed mean"}, cfc}));
+    // 572.7(b): "The pendulum shall not reverse direction until the head's
+    // center of gravity returns to the original zero time position relative
+    // to the pendulum arm."
+    RequirementKindInfo rev = kindOf(
+        "no_reversal_before_return",
+        "the channel (a speed, positive along the travel) stays >= -`value_tol` until `other_channel` first falls "
+        "back to `level` after its maximum; fails if it never does inside the scoring interval (the rule cannot be "
+        "checked)",
+        {{"level", F::other_channel, &R::level, "other_channel's value that counts as returned"},
+         {"value_tol", F::channel, &R::value_tol, "the backward speed that counts as a reversal"}},
+        true);
+    rev.channel_si = "m/s";
+    rev.channel_si_problem = "is not a speed channel";
+    rev.check_values = [](const R& r) -> std::pair<std::string, std::string> {
+        if (r.value_tol < 0) return {"value_tol", "must be >= 0"};
+        return {};
+    };
+    t.push_back(rev);
     return t;
 }
 

@@ -171,12 +171,19 @@ struct ChannelSpec {
 // peak_target (the
 // extremum with the sign of `value` lies within value +/- value_tol at
 // time +/- time_tol: a published peak reproduced), hic_target (HIC of an
-// acceleration channel, max window `window`, within value +/- value_tol).
+// acceleration channel, max window `window`, within value +/- value_tol),
+// pulse_rise / pulse_dwell / pulse_fall / pulse_mean (a deceleration
+// pulse's t1..t4 at `low_level` and `high_level`, 49 CFR 572.7(c)(3)),
+// no_reversal_before_return (the channel, a speed, does not turn negative
+// before other_channel has come back down to `level`: 572.7(b)'s pendulum
+// rule). model/requirement_kinds.cpp says what each passes on.
 struct RequirementSpec {
     std::string id, kind, channel, other_channel, text;
     double level = 0, time = 0, time_tol = 0, value = 0, value_tol = 0, lo = 0, hi = 0;
-    double window = 0;                 // s, hic_target's maximum window (0.015, 0.036, ...)
-    std::string direction = "rising";  // crossing_time, value_at_crossing: rising | falling
+    double window = 0;                     // s, hic_target's maximum window (0.015, 0.036, ...)
+    double low_level = 0, high_level = 0;  // pulse_*: the two levels (SI; 572.7(c): 5 g and 20 g)
+    double cfc = 0;                        // pulse_*: the channel class it is read at (0: as simulated)
+    std::string direction = "rising";      // crossing_time, value_at_crossing: rising | falling
     // The variants it applies to (empty: all); a published model result
     // belongs to the configuration it was computed for.
     std::vector<std::string> variants;

@@ -24,6 +24,8 @@ add_dependencies(test_baseline_check neckval)  # BaselineCli runs the binary
 
 # checkRequirement, each kind on closed-form series.
 neckval_add_test(test_check_requirement test_check_requirement.cpp LIBS neckval_pipeline)
+# The 49 CFR 572.7 pendulum kinds (pulse corridor, reversal) on hand-made pulses.
+neckval_add_test(test_pulse_requirements test_pulse_requirements.cpp LIBS neckval_pipeline)
 neckval_add_test(test_case_data test_case_data.cpp LIBS neckval_pipeline)
 
 # The NBDL frontal data's conventions (8, 12, 15 g), on the measured files.
