@@ -12,10 +12,10 @@
 namespace neckval {
 
 int prescribedCfc(const std::string& role) {
-    // SAE J211-1 (2014) Table 1, dummy channel classes; FMVSS 208 (49 CFR
-    // 571.208) S6.6: head acceleration CFC 1000, neck forces CFC 1000, neck
-    // moments CFC 600, the Nij channels (Fx, Fz, My) CFC 600 (as recalled:
-    // neither text was at hand here; injury_outputs.h).
+    // 49 CFR 572.36(i)(1)-(3) (Hybrid III, the classes of SAE J211 Mar95):
+    // head acceleration Class 1000, neck forces Class 1000, neck moments
+    // Class 600 (FMVSS 208 S6.7 refers to them); 49 CFR 571.208 S6.6(a)(1):
+    // Fx, Fz, My for Nij at CFC 600. Texts read: injury_outputs.h.
     if (role == "head_accel" || role == "force") return 1000;
     if (role == "moment" || role == "nij") return 600;
     throw std::invalid_argument("prescribedCfc: unknown role '" + role + "'");
@@ -143,7 +143,7 @@ InjuryOutputs computeInjuryOutputs(const InjurySpec& spec, const Series& s) {
         addPeak(out, s, "lateral_head_bent_right", "N m", mx, -1, spec.moment_x, c);
     }
     if (!spec.nij.empty()) {
-        // Nij from Fx, Fz, My each at CFC 600 (FMVSS 208 S6.6).
+        // Nij from Fx, Fz, My each at CFC 600 (FMVSS 208 S6.6(a)(1)).
         auto nijChannel = [&](const std::string& name) { return filtered(s, dt, name, "nij", out); };
         const std::vector<double> nfx = nijChannel(spec.force_x), nfz = nijChannel(spec.force_z),
                                   nmy = nijChannel(spec.moment_y);

@@ -3,13 +3,19 @@
 // [injury] section names (model/spec.h InjurySpec). Model predictions,
 // informational: no requirement reads them.
 //
-// Filters (SAE J211-1 Table 1 "channel class" recommendations, as FMVSS 208
-// S6.6 prescribes them for the Hybrid III): head acceleration CFC 1000 (each
-// component, then the resultant), upper-neck forces CFC 1000, upper-neck
-// moments CFC 600; Nij from forces and moment at CFC 600 (FMVSS 208
-// S6.6(c): the Nij channels at CFC 600). The classes are as recalled from
-// J211-1 and S6.6; neither text was at hand when this was written (check
-// them against the documents). A class is applied only where the
+// Filters, as the regulations prescribe them (texts read, eCFR): head
+// acceleration CFC 1000 (each component, then the resultant; a case that
+// has only the resultant as a channel gets the resultant filtered),
+// upper-neck forces CFC 1000, upper-neck moments CFC 600: 49 CFR 572.36(i)
+// (Hybrid III: "(1) Head acceleration - Class 1000, (2) Neck forces - Class
+// 1000, (3) Neck moments - Class 600", the classes SAE J211 Mar95 sets
+// forth), which FMVSS 208 S6.7 applies wherever S6 names no class (the peak
+// tension and compression of S6.6(b), (c)); Nij from Fx, Fz and My at CFC
+// 600: 49 CFR 571.208 S6.6(a)(1) ("filtered for Nij purposes at SAE J211/1
+// MAR95 Channel Frequency Class 600"). For the Hybrid II (Part 572 subpart
+// B) 572.11(e)(1) gives head acceleration Class 1000 too. SAE J211-1's own
+// table was not at hand; the CFR quotes its classes. A class is applied
+// only where the
 // output rate allows it: its design frequency CFC x 2.0775 must lie below
 // the Nyquist frequency (signal/cfc.h). Where it does not (NBDL's 0.5 ms
 // output: Nyquist 1000 Hz < 2078 Hz), the channel is used unfiltered and the
@@ -64,8 +70,8 @@ struct InjuryOutputs {
     std::string note;  // the case's note: what is not computed and why
 };
 
-// The class SAE J211-1 Table 1 / FMVSS 208 S6.6 prescribes: 1000 for head
-// acceleration and neck forces, 600 for neck moments and the Nij channels.
+// The class prescribed (49 CFR 572.36(i), 571.208 S6.6(a)(1)): 1000 for
+// head acceleration and neck forces, 600 for neck moments and the Nij channels.
 int prescribedCfc(const std::string& role);
 
 // Filters `y` (SI, uniform `dt`) at `cfc` if the rate allows it; says what
