@@ -226,6 +226,30 @@ TEST_F(CaseErrors, RequirementWithoutOrWithAnUnknownRole) {
     EXPECT_HAS(m, "requirement[0].role_reason: missing");
 }
 
+// The 572.7 pendulum kinds check their values at load: a channel class
+// J211 does not have, levels out of order, a reversal check on a channel
+// that is no speed.
+TEST_F(CaseErrors, PulseAndReversalRequirementValues) {
+    const std::string req =
+        "\n[[requirement]]\nid = \"rise\"\nkind = \"pulse_rise\"\nchannel = \"pendulum_accel\"\n"
+        "role = \"informational\"\nrole_reason = \"an input\"\n"
+        "low_level = { value = 5, unit = \"g\" }\nhigh_level = { value = 20, unit = \"g\" }\n"
+        "hi = { value = 3, unit = \"ms\" }\ncfc = 50\ntext = \"t\"\n"
+        "provenance = { kind = \"published\", source = \"49 CFR 572.7(c)\" }\n";
+    std::ofstream(casePath_, std::ios::app) << req;
+    const int line = lineOfText(casePath_, "cfc = 50");
+    auto m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "requirement[0].cfc: must be 0 (unfiltered), 60, 180, 600 or 1000");
+    edit(casePath_, "cfc = 50", "cfc = 60");
+    edit(casePath_, "low_level = { value = 5,", "low_level = { value = 25,");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].low_level: must be > 0 and below high_level");
+    edit(casePath_, "kind = \"pulse_rise\"\nchannel = \"pendulum_accel\"",
+         "kind = \"no_reversal_before_return\"\nchannel = \"pendulum_accel\"");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].channel: 'pendulum_accel' is not a speed channel");
+}
+
 TEST_F(CaseErrors, SelfVariantThatIsNoVariant) {
     const int line = edit(casePath_, "self_variant = \"sim2\"", "self_variant = \"sim9\"");
     const auto m = loadError();
