@@ -73,6 +73,7 @@ protected:
         EXPECT_NE(pos, std::string::npos) << "'" << what << "' not in " << file;
         return lineOf(text, pos);
     }
+    void append(const std::string& toml) { std::ofstream(casePath_, std::ios::app) << toml; }
     std::string loadError() {
         try {
             loadCase(caseDir_);
@@ -230,13 +231,20 @@ TEST_F(CaseErrors, RequirementWithoutOrWithAnUnknownRole) {
 // J211 does not have, levels out of order, a reversal check on a channel
 // that is no speed.
 TEST_F(CaseErrors, PulseAndReversalRequirementValues) {
-    const std::string req =
-        "\n[[requirement]]\nid = \"rise\"\nkind = \"pulse_rise\"\nchannel = \"pendulum_accel\"\n"
-        "role = \"informational\"\nrole_reason = \"an input\"\n"
-        "low_level = { value = 5, unit = \"g\" }\nhigh_level = { value = 20, unit = \"g\" }\n"
-        "hi = { value = 3, unit = \"ms\" }\ncfc = 50\ntext = \"t\"\n"
-        "provenance = { kind = \"published\", source = \"49 CFR 572.7(c)\" }\n";
-    std::ofstream(casePath_, std::ios::app) << req;
+    append(R"toml(
+[[requirement]]
+id = "rise"
+kind = "pulse_rise"
+channel = "pendulum_accel"
+role = "informational"
+role_reason = "an input"
+low_level = { value = 5, unit = "g" }
+high_level = { value = 20, unit = "g" }
+hi = { value = 3, unit = "ms" }
+cfc = 50
+text = "t"
+provenance = { kind = "published", source = "49 CFR 572.7(c)" }
+)toml");
     const int line = lineOfText(casePath_, "cfc = 50");
     auto m = loadError();
     EXPECT_HAS(m, at(casePath_, line) + "requirement[0].cfc: must be 0 (unfiltered), 60, 180, 600 or 1000");
