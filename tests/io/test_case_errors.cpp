@@ -73,6 +73,7 @@ protected:
         EXPECT_NE(pos, std::string::npos) << "'" << what << "' not in " << file;
         return lineOf(text, pos);
     }
+    void append(const std::string& toml) { std::ofstream(casePath_, std::ios::app) << toml; }
     std::string loadError() {
         try {
             loadCase(caseDir_);
@@ -224,6 +225,37 @@ TEST_F(CaseErrors, RequirementWithoutOrWithAnUnknownRole) {
     edit(casePath_, "role = \"prediction\"\n", "role = \"calibration\"\n");
     m = loadError();
     EXPECT_HAS(m, "requirement[0].role_reason: missing");
+}
+
+// The 572.7 pendulum kinds check their values at load: a channel class
+// J211 does not have, levels out of order, a reversal check on a channel
+// that is no speed.
+TEST_F(CaseErrors, PulseAndReversalRequirementValues) {
+    append(R"toml(
+[[requirement]]
+id = "rise"
+kind = "pulse_rise"
+channel = "pendulum_accel"
+role = "informational"
+role_reason = "an input"
+low_level = { value = 5, unit = "g" }
+high_level = { value = 20, unit = "g" }
+hi = { value = 3, unit = "ms" }
+cfc = 50
+text = "t"
+provenance = { kind = "published", source = "49 CFR 572.7(c)" }
+)toml");
+    const int line = lineOfText(casePath_, "cfc = 50");
+    auto m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "requirement[0].cfc: must be 0 (unfiltered), 60, 180, 600 or 1000");
+    edit(casePath_, "cfc = 50", "cfc = 60");
+    edit(casePath_, "low_level = { value = 5,", "low_level = { value = 25,");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].low_level: must be > 0 and below high_level");
+    edit(casePath_, "kind = \"pulse_rise\"\nchannel = \"pendulum_accel\"",
+         "kind = \"no_reversal_before_return\"\nchannel = \"pendulum_accel\"");
+    m = loadError();
+    EXPECT_HAS(m, "requirement[0].channel: 'pendulum_accel' is not a speed channel");
 }
 
 TEST_F(CaseErrors, SelfVariantThatIsNoVariant) {
