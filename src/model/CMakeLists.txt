@@ -6,5 +6,5 @@ target_link_libraries(neckval_model_spec PUBLIC neckval_signal PRIVATE neckval_w
 
 # The Simbody builder.
 find_package(Eigen3 REQUIRED)
-add_library(neckval_model STATIC builder.cpp builder_spatial.cpp equilibrium.cpp section_loads.cpp)
+add_library(neckval_model STATIC builder.cpp builder_channels.cpp builder_spatial.cpp equilibrium.cpp section_loads.cpp)
 target_link_libraries(neckval_model PUBLIC neckval_model_spec neckval_simbody PRIVATE neckval_warnings Eigen3::Eigen fmt::fmt)

@@ -7,17 +7,17 @@
 #include <map>
 #include <stdexcept>
 
+#include "model/builder_impl.h"
 #include "model/builder_spatial.h"
-#include "model/channel_quantities.h"
 #include "model/force_laws.h"
 
 namespace neckval {
 using namespace SimTK;
+using builder_detail::JointLawForce;
+using builder_detail::LawEntry;
+using builder_detail::vec3;
 
 namespace {
-
-Vec3 vec3(const Param& p) { return Vec3(p.value.at(0), p.value.at(1), p.value.at(2)); }
-
 // The base's one coordinate (pin angle or slide) prescribed by the drive.
 class DriveMotion : public Motion::Custom::Implementation {
 public:
@@ -40,40 +40,9 @@ private:
     const BaseDrive* d_;
 };
 
-// One free coordinate of a joint: the mobilized body that carries it and
-// its index there.
-struct Coordinate {
-    MobilizedBodyIndex mbx;
-    int index = 0;
-};
+}  // namespace
 
-// One joint law acting on one coordinate.
-struct LawEntry {
-    MobilizedBodyIndex mbx;
-    int qi = 0;  // coordinate index within mbx
-    std::string joint;
-    const JointLawInfo* law = nullptr;  // its table entry
-    bool rotational = true;             // acts on a rotation (else a translation)
-    std::vector<Param> params;          // in the table's order, looked up by name; missing: empty
-    bool time_varying = false;
-    DiscreteVariableIndex anchorIx;  // laws with history only
-    // The coordinate's slots in the state's q and u (fixed from Model
-    // stage on: pins and sliders have no quaternions).
-    int qx = -1, ux = -1;
-    LawValues values;  // a law that does not vary in time: evaluated once
-
-    // The parameter values at t, missing ones at the table's default.
-    LawValues evaluate(double t) const {
-        LawValues v(params.size());
-        for (size_t i = 0; i < params.size(); ++i)
-            v[i] = params[i].value.empty() ? law->params[i].default_value : params[i].at(t);
-        return v;
-    }
-    // The values at t: `scratch` holds them if they vary in time.
-    const LawValues& valuesAt(double t, LawValues& scratch) const {
-        return time_varying ? (scratch = evaluate(t)) : values;
-    }
-};
+namespace builder_detail {
 
 class JointLawForce : public Force::Custom::Implementation {
 public:
@@ -140,173 +109,104 @@ private:
     mutable SubsystemIndex sx_;  // the force subsystem's, set in realizeTopology
 };
 
-// A channel with its names looked up: what to read, from which bodies,
-// stations, state slots and laws.
-struct PreparedChannel {
-    enum Kind {
-        Spatial,
-        RelativeAngle,
-        BodyAngle,
-        JointCoordinate,
-        LockedCoordinate,
-        JointLaw,
-        AngularVelocity,
-        AngularAcceleration,
-        PointAcceleration,
-        Chordal,
-        InputAcceleration,
-        InputVelocity
-    } kind = Spatial;
-    MobilizedBodyIndex body, ref;  // ref: relative_to (invalid: none)
-    Vec3 station{0};
-    int qx = -1;                        // JointCoordinate: the q slot
-    double value = 0;                   // LockedCoordinate: the held value
-    std::vector<const LawEntry*> laws;  // JointLaw: the laws on the coordinate
-    int component = 0;                  // PointAcceleration: 0..2 x, y, z; 3 resultant
-    bool accelerometer = false;
-    std::string key;  // Chordal: the initial position's key
-};
+}  // namespace builder_detail
 
-}  // namespace
+// The frame whose x axis is the body's slide axis (Simbody's slider
+// translates along x).
+Rotation SimbodyModel::Impl::slideFrame(const BodySpec& b) const {
+    const auto it = spec.params.find(b.name + ".axis");
+    if (it == spec.params.end())
+        throw std::invalid_argument("model " + spec.id + ": body '" + b.name + "' needs an axis for its slide");
+    return Rotation(UnitVec3(vec3(it->second)), XAxis);
+}
 
-struct SimbodyModel::Impl {
-    ModelSpec spec;
-    BaseDrive drive;
-    BaseDrive rotation;      // optional pitch of the slid base (<base>.rotation_accel_y)
-    BaseDrive translation2;  // optional second slide (<base>.translation2_accel)
-    MultibodySystem system;
-    SimbodyMatterSubsystem matter{system};
-    GeneralForceSubsystem forces{system};
-    std::map<std::string, MobilizedBodyIndex> bodyIx;
-    std::map<std::string, Coordinate> coords;  // "<joint>.rotation" / "<joint>.translation"
-    std::vector<LawEntry> laws;
-    const JointLawForce* lawForce = nullptr;
-    Vec3 gravity;
-    std::map<std::string, Vec3> initialInRef;        // "<body>.<point>|<ref>" -> p at t=0
-    std::unique_ptr<spatial::SpatialParts> spatial;  // seed 002's 3-D parts and quantities
-    std::unique_ptr<State> equilibrium;              // initial_state.equilibrium: the solved start
-    EquilibriumReport equilibriumReport;
-    using Prepared = PreparedChannel;
-    std::vector<Prepared> prepared;  // prepareChannels
-    std::vector<ChannelSpec> preparedSpecs;
-    Prepared prepare(const ChannelSpec& ch) const;
-    void solveEquilibrium();
-    double calc(const State& s, const Prepared& p, const ChannelSpec& ch) const;
-
-    const MobilizedBody& mob(const std::string& body) const {
-        if (body == "ground") return matter.getGround();
-        const auto it = bodyIx.find(body);
-        if (it == bodyIx.end()) throw std::invalid_argument("model " + spec.id + ": no body '" + body + "'");
-        return matter.getMobilizedBody(it->second);
+// One builder per joint kind; each returns the body's mobilized body
+// and registers its free coordinates. `drive` prescribes the (single)
+// coordinate by the base drive.
+MobilizedBodyIndex SimbodyModel::Impl::addPin(MobilizedBody& parent, const BodySpec& b, const Body& body, bool driven) {
+    MobilizedBody::Pin pin(parent, Transform(vec3(spec.params.at(b.name + ".p_parent"))), body,
+                           Transform(vec3(spec.params.at(b.name + ".p_child"))));
+    pin.setDefaultQ(spec.params.at(b.name + ".q0").scalar());
+    if (driven) Motion::Custom(pin, new DriveMotion(&drive));
+    coords[b.joint_name + ".rotation"] = {pin.getMobilizedBodyIndex(), 0};
+    return pin.getMobilizedBodyIndex();
+}
+MobilizedBodyIndex SimbodyModel::Impl::addSlider(MobilizedBody& parent, const BodySpec& b, const Body& body, bool driven) {
+    const Rotation R = slideFrame(b);
+    MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))), body,
+                             Transform(R, vec3(spec.params.at(b.name + ".p_child"))));
+    sl.setDefaultQ(param(b.name + ".x0", 0));
+    if (driven) Motion::Custom(sl, new DriveMotion(&drive));
+    coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
+    return sl.getMobilizedBodyIndex();
+}
+// The driven slide, then optionally a second prescribed slide along
+// <base>.translation2_axis (lab) and a prescribed pitch about lab y
+// through <base>.rotation_pivot (base frame): the measured torso (T1)
+// z translation and rotation. Each table is integrated exactly, as the
+// main slide. The links between are massless (their frames stay
+// parallel to the lab's), so the pivot point follows the slides.
+BaseDrive& SimbodyModel::Impl::extraDrive(BaseDrive& d, const std::string& name) {
+    const Param& acc = spec.params.at(name);
+    if (!acc.of_time || acc.of_time->kind != "piecewise")
+        throw std::invalid_argument("model " + spec.id + ": " + name + " needs a piecewise table");
+    d = BaseDrive::translational(acc.of_time->times, acc.of_time->values, 0, 1, 0, 0);
+    return d;
+}
+MobilizedBodyIndex SimbodyModel::Impl::addSliderChain(MobilizedBody& parent, const BodySpec& b, const Body& body) {
+    const Rotation R = slideFrame(b);
+    const Vec3 pc = vec3(spec.params.at(b.name + ".p_child"));
+    const bool slide2 = spec.params.count(b.name + ".translation2_accel") > 0;
+    const bool pitch = spec.params.count(b.name + ".rotation_accel_y") > 0;
+    // The last link carries the body (at p_child) unless a pitch follows.
+    MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))),
+                             slide2 || pitch ? Body::Massless() : body,
+                             Transform(R, slide2 || pitch ? Vec3(0) : pc));
+    sl.setDefaultQ(param(b.name + ".x0", 0));
+    Motion::Custom(sl, new DriveMotion(&drive));
+    coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
+    MobilizedBody last = sl;
+    if (slide2) {
+        const Rotation R2(UnitVec3(vec3(spec.params.at(b.name + ".translation2_axis"))), XAxis);
+        MobilizedBody::Slider sl2(sl, Transform(R2), pitch ? Body::Massless() : body,
+                                  Transform(R2, pitch ? Vec3(0) : pc));
+        Motion::Custom(sl2, new DriveMotion(&extraDrive(translation2, b.name + ".translation2_accel")));
+        last = sl2;
     }
-    Vec3 station(const std::string& body, const std::string& point) const {
-        if (point.empty() || point == "com") return vec3(spec.params.at(body + ".com"));
-        const auto it = spec.params.find(body + ".point." + point);
-        if (it == spec.params.end())
-            throw std::invalid_argument("model " + spec.id + ": body '" + body + "' has no point '" + point + "'");
-        return vec3(it->second);
-    }
-    double param(const std::string& name, double def) const {
-        const auto it = spec.params.find(name);
-        return it == spec.params.end() ? def : it->second.scalar();
-    }
-    // The frame whose x axis is the body's slide axis (Simbody's slider
-    // translates along x).
-    Rotation slideFrame(const BodySpec& b) const {
-        const auto it = spec.params.find(b.name + ".axis");
-        if (it == spec.params.end())
-            throw std::invalid_argument("model " + spec.id + ": body '" + b.name + "' needs an axis for its slide");
-        return Rotation(UnitVec3(vec3(it->second)), XAxis);
-    }
-
-    // One builder per joint kind; each returns the body's mobilized body
-    // and registers its free coordinates. `drive` prescribes the (single)
-    // coordinate by the base drive.
-    MobilizedBodyIndex addPin(MobilizedBody& parent, const BodySpec& b, const Body& body, bool driven) {
-        MobilizedBody::Pin pin(parent, Transform(vec3(spec.params.at(b.name + ".p_parent"))), body,
-                               Transform(vec3(spec.params.at(b.name + ".p_child"))));
-        pin.setDefaultQ(spec.params.at(b.name + ".q0").scalar());
-        if (driven) Motion::Custom(pin, new DriveMotion(&drive));
-        coords[b.joint_name + ".rotation"] = {pin.getMobilizedBodyIndex(), 0};
-        return pin.getMobilizedBodyIndex();
-    }
-    MobilizedBodyIndex addSlider(MobilizedBody& parent, const BodySpec& b, const Body& body, bool driven) {
+    if (!pitch) return last.getMobilizedBodyIndex();
+    const Vec3 pivot = vec3(spec.params.at(b.name + ".rotation_pivot"));
+    const Rotation zToY(-Pi / 2, XAxis);  // the pin turns about its z: lab y
+    MobilizedBody::Pin pin(last, Transform(zToY, pivot - pc), body, Transform(zToY, pivot));
+    Motion::Custom(pin, new DriveMotion(&extraDrive(rotation, b.name + ".rotation_accel_y")));
+    return pin.getMobilizedBodyIndex();
+}
+// Pin then slide along the rotated axis, through a massless link body
+// (not terminal, so Simbody accepts it: the child's mass is behind it).
+MobilizedBodyIndex SimbodyModel::Impl::addPinSlider(MobilizedBody& parent, const BodySpec& b, const Body& body) {
+    MobilizedBody::Pin pin(parent, Transform(vec3(spec.params.at(b.name + ".p_parent"))),
+                           Body::Massless(), Transform());
+    pin.setDefaultQ(spec.params.at(b.name + ".q0").scalar());
+    coords[b.joint_name + ".rotation"] = {pin.getMobilizedBodyIndex(), 0};
+    const Rotation R = slideFrame(b);
+    MobilizedBody::Slider sl(pin, Transform(R), body, Transform(R, vec3(spec.params.at(b.name + ".p_child"))));
+    sl.setDefaultQ(param(b.name + ".x0", 0));
+    coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
+    return sl.getMobilizedBodyIndex();
+}
+// A weld holds the joint at its initial angle and slide (a locked joint).
+MobilizedBodyIndex SimbodyModel::Impl::addWeld(MobilizedBody& parent, const BodySpec& b, const Body& body) {
+    Transform X_PF(vec3(spec.params.at(b.name + ".p_parent")));
+    if (b.joint == "pin" || b.joint == "pin_slider")
+        X_PF = X_PF * Transform(Rotation(spec.params.at(b.name + ".q0").scalar(), ZAxis));
+    Transform X_BM(vec3(spec.params.at(b.name + ".p_child")));
+    if (b.joint == "slider" || b.joint == "pin_slider") {
         const Rotation R = slideFrame(b);
-        MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))), body,
-                                 Transform(R, vec3(spec.params.at(b.name + ".p_child"))));
-        sl.setDefaultQ(param(b.name + ".x0", 0));
-        if (driven) Motion::Custom(sl, new DriveMotion(&drive));
-        coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
-        return sl.getMobilizedBodyIndex();
+        X_PF = X_PF * Transform(R) * Transform(Vec3(param(b.name + ".x0", 0), 0, 0));
+        X_BM = Transform(R, X_BM.p());
     }
-    // The driven slide, then optionally a second prescribed slide along
-    // <base>.translation2_axis (lab) and a prescribed pitch about lab y
-    // through <base>.rotation_pivot (base frame): the measured torso (T1)
-    // z translation and rotation. Each table is integrated exactly, as the
-    // main slide. The links between are massless (their frames stay
-    // parallel to the lab's), so the pivot point follows the slides.
-    BaseDrive& extraDrive(BaseDrive& d, const std::string& name) {
-        const Param& acc = spec.params.at(name);
-        if (!acc.of_time || acc.of_time->kind != "piecewise")
-            throw std::invalid_argument("model " + spec.id + ": " + name + " needs a piecewise table");
-        d = BaseDrive::translational(acc.of_time->times, acc.of_time->values, 0, 1, 0, 0);
-        return d;
-    }
-    MobilizedBodyIndex addSliderChain(MobilizedBody& parent, const BodySpec& b, const Body& body) {
-        const Rotation R = slideFrame(b);
-        const Vec3 pc = vec3(spec.params.at(b.name + ".p_child"));
-        const bool slide2 = spec.params.count(b.name + ".translation2_accel") > 0;
-        const bool pitch = spec.params.count(b.name + ".rotation_accel_y") > 0;
-        // The last link carries the body (at p_child) unless a pitch follows.
-        MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))),
-                                 slide2 || pitch ? Body::Massless() : body,
-                                 Transform(R, slide2 || pitch ? Vec3(0) : pc));
-        sl.setDefaultQ(param(b.name + ".x0", 0));
-        Motion::Custom(sl, new DriveMotion(&drive));
-        coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
-        MobilizedBody last = sl;
-        if (slide2) {
-            const Rotation R2(UnitVec3(vec3(spec.params.at(b.name + ".translation2_axis"))), XAxis);
-            MobilizedBody::Slider sl2(sl, Transform(R2), pitch ? Body::Massless() : body,
-                                      Transform(R2, pitch ? Vec3(0) : pc));
-            Motion::Custom(sl2, new DriveMotion(&extraDrive(translation2, b.name + ".translation2_accel")));
-            last = sl2;
-        }
-        if (!pitch) return last.getMobilizedBodyIndex();
-        const Vec3 pivot = vec3(spec.params.at(b.name + ".rotation_pivot"));
-        const Rotation zToY(-Pi / 2, XAxis);  // the pin turns about its z: lab y
-        MobilizedBody::Pin pin(last, Transform(zToY, pivot - pc), body, Transform(zToY, pivot));
-        Motion::Custom(pin, new DriveMotion(&extraDrive(rotation, b.name + ".rotation_accel_y")));
-        return pin.getMobilizedBodyIndex();
-    }
-    // Pin then slide along the rotated axis, through a massless link body
-    // (not terminal, so Simbody accepts it: the child's mass is behind it).
-    MobilizedBodyIndex addPinSlider(MobilizedBody& parent, const BodySpec& b, const Body& body) {
-        MobilizedBody::Pin pin(parent, Transform(vec3(spec.params.at(b.name + ".p_parent"))),
-                               Body::Massless(), Transform());
-        pin.setDefaultQ(spec.params.at(b.name + ".q0").scalar());
-        coords[b.joint_name + ".rotation"] = {pin.getMobilizedBodyIndex(), 0};
-        const Rotation R = slideFrame(b);
-        MobilizedBody::Slider sl(pin, Transform(R), body, Transform(R, vec3(spec.params.at(b.name + ".p_child"))));
-        sl.setDefaultQ(param(b.name + ".x0", 0));
-        coords[b.joint_name + ".translation"] = {sl.getMobilizedBodyIndex(), 0};
-        return sl.getMobilizedBodyIndex();
-    }
-    // A weld holds the joint at its initial angle and slide (a locked joint).
-    MobilizedBodyIndex addWeld(MobilizedBody& parent, const BodySpec& b, const Body& body) {
-        Transform X_PF(vec3(spec.params.at(b.name + ".p_parent")));
-        if (b.joint == "pin" || b.joint == "pin_slider")
-            X_PF = X_PF * Transform(Rotation(spec.params.at(b.name + ".q0").scalar(), ZAxis));
-        Transform X_BM(vec3(spec.params.at(b.name + ".p_child")));
-        if (b.joint == "slider" || b.joint == "pin_slider") {
-            const Rotation R = slideFrame(b);
-            X_PF = X_PF * Transform(R) * Transform(Vec3(param(b.name + ".x0", 0), 0, 0));
-            X_BM = Transform(R, X_BM.p());
-        }
-        MobilizedBody::Weld weld(parent, X_PF, body, X_BM);
-        return weld.getMobilizedBodyIndex();
-    }
-};
+    MobilizedBody::Weld weld(parent, X_PF, body, X_BM);
+    return weld.getMobilizedBodyIndex();
+}
 
 SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
     : impl_(std::make_unique<Impl>()) {
@@ -458,144 +358,7 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
         }
 }
 
-int SimbodyModel::findChannelLevel(const ChannelSpec& ch) const {
-    // The laws read q, u, t and their history straight from the state; the
-    // input only t: their table stage is -1 (no realization needed).
-    const ChannelQuantityInfo* q = findChannelQuantity(ch.quantity);
-    if (!q) throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + ch.quantity + "'");
-    return q->stage;
-}
-
-void SimbodyModel::recordInitialPositions(const State& s) {
-    Impl& m = *impl_;
-    for (const auto& b : m.spec.bodies) {
-        std::vector<std::string> pts = b.points;
-        pts.push_back("com");
-        for (const auto& p : pts)
-            for (const auto& r : m.spec.bodies) {
-                const Vec3 p_G = m.mob(b.name).findStationLocationInGround(s, m.station(b.name, p));
-                m.initialInRef[b.name + "." + p + "|" + r.name] =
-                    m.mob(r.name).findStationAtGroundPoint(s, p_G);
-            }
-    }
-}
-
-PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
-    Prepared p;
-    const std::string& q = ch.quantity;
-    const ChannelQuantityInfo* info = findChannelQuantity(q);
-    if (info && info->spatial) return p;  // spatial->calcChannel computes it
-    auto ix = [&](const std::string& body) { return mob(body).getMobilizedBodyIndex(); };
-    if (q == "relative_angle" || q == "body_angle") {
-        p.kind = q == "body_angle" ? Prepared::BodyAngle : Prepared::RelativeAngle;
-        p.body = ix(ch.body);
-        if (p.kind == Prepared::RelativeAngle) p.ref = ix(ch.relative_to);
-    } else if (q == "joint_angle" || q == "joint_slide") {
-        const bool rot = q == "joint_angle";
-        const auto it = coords.find(ch.joint + (rot ? ".rotation" : ".translation"));
-        const BodySpec* b = spec.bodyByJoint(ch.joint);
-        if (!b) throw std::invalid_argument("channel '" + ch.name + "': no joint '" + ch.joint + "'");
-        if (it != coords.end()) {
-            p.kind = Prepared::JointCoordinate;
-            p.qx = matter.getMobilizedBody(it->second.mbx).getFirstQIndex(system.getDefaultState()) + it->second.index;
-        } else {
-            p.kind = Prepared::LockedCoordinate;  // held at its initial value
-            p.value = param(b->name + (rot ? ".q0" : ".x0"), 0);
-        }
-    } else if (q == "joint_moment" || q == "joint_force") {
-        // The laws' resistive moment (force) on the free coordinate; 0 when
-        // the coordinate is locked (a constraint, not a law, holds it).
-        p.kind = Prepared::JointLaw;
-        const bool rot = q == "joint_moment";
-        for (const auto& e : laws)
-            if (e.joint == ch.joint && e.rotational == rot) p.laws.push_back(&e);
-    } else if (q == "angular_velocity" || q == "angular_acceleration") {
-        p.kind = q == "angular_velocity" ? Prepared::AngularVelocity : Prepared::AngularAcceleration;
-        p.body = ix(ch.body);
-        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
-    } else if (q == "point_acceleration") {
-        p.kind = Prepared::PointAcceleration;
-        const std::string& comp = ch.component;
-        p.accelerometer = ch.measure == "accelerometer";
-        p.body = ix(ch.body);
-        p.station = station(ch.body, ch.point);
-        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
-        if (comp == "x") p.component = 0;
-        else if (comp == "y") p.component = 1;
-        else if (comp == "z") p.component = 2;
-        else if (comp == "resultant") p.component = 3;
-        else throw std::invalid_argument("channel '" + ch.name + "': component '" + comp + "'; expected x, y, z or resultant");
-    } else if (q == "chordal_displacement") {
-        p.kind = Prepared::Chordal;
-        p.body = ix(ch.body);
-        p.station = station(ch.body, ch.point);
-        p.ref = ix(ch.relative_to);
-        p.key = ch.body + "." + (ch.point.empty() ? "com" : ch.point) + "|" + ch.relative_to;
-    } else if (q == "input_acceleration") {
-        p.kind = Prepared::InputAcceleration;
-    } else if (q == "input_velocity") {
-        p.kind = Prepared::InputVelocity;
-    } else {
-        throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + q + "'");
-    }
-    return p;
-}
-
-double SimbodyModel::Impl::calc(const State& s, const Prepared& p, const ChannelSpec& ch) const {
-    auto angleZ = [](const Rotation& R) { return std::atan2(R[1][0], R[0][0]); };
-    auto body = [&](MobilizedBodyIndex i) -> const MobilizedBody& { return matter.getMobilizedBody(i); };
-    double v = 0;
-    switch (p.kind) {
-        case Prepared::Spatial: return ch.sign * spatial->calcChannel(s, ch);
-        case Prepared::RelativeAngle: v = angleZ(~body(p.ref).getBodyRotation(s) * body(p.body).getBodyRotation(s)); break;
-        case Prepared::BodyAngle: v = angleZ(body(p.body).getBodyRotation(s)); break;
-        case Prepared::JointCoordinate: v = s.getQ()[p.qx]; break;
-        case Prepared::LockedCoordinate: v = p.value; break;
-        case Prepared::JointLaw:
-            for (const LawEntry* e : p.laws) v += lawForce->calcTau(s, *e, nullptr);
-            break;
-        case Prepared::AngularVelocity:
-            v = body(p.body).getBodyAngularVelocity(s)[2];
-            if (p.ref.isValid()) v -= body(p.ref).getBodyAngularVelocity(s)[2];
-            break;
-        case Prepared::AngularAcceleration:
-            v = body(p.body).getBodyAngularAcceleration(s)[2];
-            if (p.ref.isValid()) v -= body(p.ref).getBodyAngularAcceleration(s)[2];
-            break;
-        case Prepared::PointAcceleration: {
-            Vec3 a = body(p.body).findStationAccelerationInGround(s, p.station);
-            if (p.accelerometer) a -= gravity;  // a sensor reads a - g
-            if (p.ref.isValid()) a = ~body(p.ref).getBodyRotation(s) * a;
-            v = p.component == 3 ? a.norm() : a[p.component];
-            break;
-        }
-        case Prepared::Chordal: {
-            const Vec3 p_G = body(p.body).findStationLocationInGround(s, p.station);
-            const Vec3 p_R = body(p.ref).findStationAtGroundPoint(s, p_G);
-            const auto it = initialInRef.find(p.key);
-            if (it == initialInRef.end()) throw std::logic_error("chordal displacement: initial positions not recorded");
-            v = (p_R - it->second).norm();
-            break;
-        }
-        case Prepared::InputAcceleration: v = drive.calcInput(s.getTime()); break;
-        case Prepared::InputVelocity: v = drive.calcInputVelocity(s.getTime()); break;
-    }
-    return ch.sign * v;
-}
-
-double SimbodyModel::calcChannel(const State& s, const ChannelSpec& ch) const {
-    return impl_->calc(s, impl_->prepare(ch), ch);
-}
-
-void SimbodyModel::prepareChannels(const std::vector<ChannelSpec>& chs) {
-    impl_->preparedSpecs = chs;
-    impl_->prepared.clear();
-    for (const auto& ch : chs) impl_->prepared.push_back(impl_->prepare(ch));
-}
-
-double SimbodyModel::calcPreparedChannel(const State& s, size_t i) const {
-    return impl_->calc(s, impl_->prepared[i], impl_->preparedSpecs[i]);
-}
+double SimbodyModel::Impl::calcLawTau(const State& s, const LawEntry& e) const { return lawForce->calcTau(s, e, nullptr); }
 
 EnergyBreakdown SimbodyModel::calcEnergy(const State& s) const {
     const Impl& m = *impl_;
