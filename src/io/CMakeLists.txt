@@ -1,4 +1,4 @@
-add_library(neckval_io STATIC units.cpp csv.cpp atomic_file.cpp spec_io.cpp drive_io.cpp interrupt.cpp param_range.cpp parallel.cpp
+add_library(neckval_io STATIC units.cpp csv.cpp atomic_file.cpp spec_io.cpp drive_io.cpp toml_fields.cpp interrupt.cpp param_range.cpp parallel.cpp
             param_set.cpp version.cpp peer_scores.cpp)
 target_include_directories(neckval_io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 find_package(Threads REQUIRED)

@@ -9,93 +9,17 @@
 #include <sstream>
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include "io/atomic_file.h"
 #include "io/param_range.h"
 #include "io/spec_io.h"
+#include "io/toml_fields.h"
 #include "io/units.h"
 
 namespace fs = std::filesystem;
 
 namespace neckval {
 namespace {
-
-// A table of a parameter-set file with its file and dotted place.
-struct Node {
-    const toml::table& t;
-    const std::string& file;
-    std::string where;
-
-    int line(const std::string& key = "") const {
-        const toml::node* n = key.empty() ? nullptr : t.get(key);
-        return static_cast<int>(n ? n->source().begin.line : t.source().begin.line);
-    }
-    [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        throw SpecError(file + ":" + std::to_string(line(key)) + ": " + (where.empty() ? "" : where + ".") + key + ": " + what);
-    }
-    void allowOnly(const std::set<std::string>& keys) const {
-        for (auto&& [k, v] : t)
-            if (!keys.count(std::string(k.str()))) {
-                std::string list;
-                for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
-                fail(std::string(k.str()), "unknown key; expected one of: " + list);
-            }
-    }
-    std::string str(const std::string& key, bool required = true) const {
-        const toml::node* n = t.get(key);
-        if (!n && !required) return "";
-        if (!n || !n->is_string()) fail(key, n ? "is not a string; expected a string" : "missing; expected a string");
-        return std::string(*n->value<std::string>());
-    }
-    double num(const std::string& key, bool required = true, double def = 0) const {
-        const toml::node* n = t.get(key);
-        if (!n && !required) return def;
-        if (!n || !n->is_number()) fail(key, n ? "is not a number; expected a number" : "missing; expected a number");
-        const double v = *n->value<double>();
-        if (!std::isfinite(v)) fail(key, "is not finite; expected a finite number");
-        return v;
-    }
-    std::vector<std::string> strings(const std::string& key) const {
-        std::vector<std::string> out;
-        const toml::node* n = t.get(key);
-        if (!n) return out;
-        if (!n->is_array()) fail(key, "is not an array; expected an array of strings");
-        for (auto&& e : *n->as_array()) {
-            if (!e.is_string()) fail(key, "holds a non-string; expected strings");
-            out.emplace_back(*e.value<std::string>());
-        }
-        return out;
-    }
-    std::vector<double> numbers(const std::string& key) const {
-        std::vector<double> out;
-        const toml::node* n = t.get(key);
-        if (!n || !n->is_array()) fail(key, "missing or not an array; expected an array of numbers");
-        for (auto&& e : *n->as_array()) {
-            if (!e.is_number() || !std::isfinite(*e.value<double>())) fail(key, "holds a non-number; expected finite numbers");
-            out.push_back(*e.value<double>());
-        }
-        return out;
-    }
-    // The tables of an array of tables (or of an array of inline tables).
-    std::vector<Node> tables(const std::string& key, bool required) const {
-        std::vector<Node> out;
-        const toml::node* n = t.get(key);
-        if (!n && !required) return out;
-        if (!n || !n->is_array()) fail(key, n ? "is not an array of tables; expected [[" + key + "]]" : "missing; expected [[" + key + "]]");
-        int i = 0;
-        for (auto&& e : *n->as_array()) {
-            if (!e.is_table()) fail(key, "holds a non-table; expected tables");
-            out.push_back({*e.as_table(), file, (where.empty() ? "" : where + ".") + key + "[" + std::to_string(i++) + "]"});
-        }
-        return out;
-    }
-    Node sub(const std::string& key) const {
-        const toml::node* n = t.get(key);
-        if (!n || !n->is_table()) fail(key, n ? "is not a table; expected a table" : "missing; expected a table [" + key + "]");
-        return {*n->as_table(), file, (where.empty() ? "" : where + ".") + key};
-    }
-};
 
 std::string quote(const std::string& s) {
     std::string o = "\"";
@@ -170,21 +94,12 @@ ParamSetFree makeParamSetFree(const FreeParamSpec& f, const ModelSpec& nominal, 
 }
 
 ParamSet readParamSet(const std::string& path) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw SpecError(path + ": file not found; expected a parameter-set file (TOML)");
-    toml::table top;
-    try {
-        top = toml::parse_file(path);
-    } catch (const toml::parse_error& e) {
-        std::ostringstream os;
-        os << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
-        throw SpecError(os.str());
-    }
+    const toml::table top = parseTomlFile(path, "; expected a parameter-set file (TOML)");
     ParamSet ps;
     ps.file = path;
-    const Node root{top, ps.file, ""};
+    const TomlTable root(top, ps.file, "");
     root.allowOnly({"parameter_set", "fit", "free", "score"});
-    const Node h = root.sub("parameter_set");
+    const TomlTable h = root.sub("parameter_set");
     h.allowOnly({"name", "model", "model_title", "created", "code_version", "command", "description"});
     ps.name = h.str("name");
     ps.model = h.str("model");
@@ -195,14 +110,14 @@ ParamSet readParamSet(const std::string& path) {
     ps.command = h.str("command", false);
     ps.description = h.str("description", false);
     if (top.contains("fit")) {
-        const Node f = root.sub("fit");
+        const TomlTable f = root.sub("fit");
         f.allowOnly({"objective", "objective_before", "objective_after", "simulations", "standard_errors", "case"});
         ps.objective = f.str("objective", false);
         ps.standard_errors = f.str("standard_errors", false);
         ps.objective_before = f.num("objective_before", false);
         ps.objective_after = f.num("objective_after", false);
         ps.simulations = static_cast<int>(f.num("simulations", false));
-        for (const Node& c : f.tables("case", false)) {
+        for (const TomlTable& c : f.arrayOfTables("case", false, true)) {
             c.allowOnly({"id", "dir", "variant", "reference", "runs", "held_out", "objective_before", "objective_after"});
             ParamSetCase pc;
             pc.id = c.str("id");
@@ -216,7 +131,7 @@ ParamSet readParamSet(const std::string& path) {
             ps.cases.push_back(pc);
         }
     }
-    for (const Node& f : root.tables("free", true)) {
+    for (const TomlTable& f : root.arrayOfTables("free", true, true)) {
         f.allowOnly({"name", "mode", "value", "unit", "se", "lo", "hi", "sets"});
         ParamSetFree pf;
         pf.line = f.line();
@@ -231,23 +146,23 @@ ParamSet readParamSet(const std::string& path) {
         pf.lo = f.num("lo");
         pf.hi = f.num("hi");
         if (!(pf.lo < pf.hi)) f.fail("hi", "bounds [" + number(pf.lo) + ", " + number(pf.hi) + "]; expected lo < hi");
-        for (const Node& e : f.tables("sets", true)) {
+        for (const TomlTable& e : f.arrayOfTables("sets", true, true)) {
             e.allowOnly({"param", "nominal", "value", "unit"});
             pf.sets.push_back({e.str("param"), e.str("unit"), e.num("nominal"), e.num("value"), e.line()});
         }
         if (pf.sets.empty()) f.fail("sets", "is empty; expected the model parameters it sets");
         ps.free.push_back(pf);
     }
-    for (const Node& s : root.tables("score", false)) {
+    for (const TomlTable& s : root.arrayOfTables("score", false, true)) {
         s.allowOnly({"case", "run", "fitted", "channels", "seed", "calibrated"});
         ParamSetScore sc;
         sc.case_id = s.str("case");
         sc.run = s.str("run");
-        const toml::node* fn = s.t.get("fitted");
+        const toml::node* fn = s.get("fitted");
         sc.fitted = fn && fn->is_boolean() && *fn->value<bool>();
         sc.channels = s.strings("channels");
-        sc.seed = s.numbers("seed");
-        sc.calibrated = s.numbers("calibrated");
+        sc.seed = s.numbers("seed", false);
+        sc.calibrated = s.numbers("calibrated", false);
         if (sc.seed.size() != sc.channels.size() || sc.calibrated.size() != sc.channels.size())
             s.fail("seed", "lengths differ; expected one number per channel");
         ps.scores.push_back(sc);

@@ -7,12 +7,11 @@
 #include <set>
 #include <sstream>
 
-#include <toml++/toml.h>
-
 #include "io/csv.h"
 #include "io/param_range.h"
 #include "io/peer_scores.h"
 #include "io/param_set.h"
+#include "io/toml_fields.h"
 #include "io/units.h"
 #include "model/channel_quantities.h"
 #include "model/requirement_kinds.h"
@@ -28,134 +27,7 @@ const std::set<std::string> kProvenanceKinds = {"measured", "published", "stated
                                                 "assumed", "calibrated", "reconstructed",
                                                 "model_result", "setting"};
 
-// A table together with where it is, for error messages.
-class Tbl {
-public:
-    Tbl(const toml::table& t, std::string file, std::string where)
-        : t_(t), file_(std::move(file)), where_(std::move(where)) {}
-
-    [[noreturn]] void fail(const std::string& key, const std::string& what) const {
-        const toml::node* n = t_.get(key);
-        const auto line = n ? n->source().begin.line : t_.source().begin.line;
-        throw SpecError(file_ + ":" + std::to_string(line) + ": " + qualified(key) + ": " + what);
-    }
-    std::string qualified(const std::string& key) const {
-        return where_.empty() ? key : where_ + "." + key;
-    }
-    void allowOnly(const std::set<std::string>& keys) const {
-        for (auto&& [k, v] : t_) {
-            if (!keys.count(std::string(k.str()))) {
-                std::string list;
-                for (const auto& a : keys) list += (list.empty() ? "" : ", ") + a;
-                fail(std::string(k.str()), "unknown key; expected one of: " + list);
-            }
-        }
-    }
-    bool has(const std::string& key) const { return t_.contains(key); }
-    std::string str(const std::string& key, bool required = true, std::string def = "") const {
-        const toml::node* n = t_.get(key);
-        if (!n) {
-            if (required) fail(key, "missing; expected a string");
-            return def;
-        }
-        if (!n->is_string()) fail(key, std::string("is a ") + typeName(*n) + "; expected a string");
-        return std::string(*n->value<std::string>());
-    }
-    double num(const std::string& key, bool required = true, double def = 0) const {
-        const toml::node* n = t_.get(key);
-        if (!n) {
-            if (required) fail(key, "missing; expected a number");
-            return def;
-        }
-        if (!n->is_number()) fail(key, std::string("is a ") + typeName(*n) + "; expected a number");
-        const double v = *n->value<double>();
-        if (!std::isfinite(v)) fail(key, "is not finite; expected a finite number");
-        return v;
-    }
-    bool boolean(const std::string& key, bool def) const {
-        const toml::node* n = t_.get(key);
-        if (!n) return def;
-        if (!n->is_boolean()) fail(key, std::string("is a ") + typeName(*n) + "; expected true or false");
-        return *n->value<bool>();
-    }
-    Tbl sub(const std::string& key, bool required = true) const {
-        const toml::node* n = t_.get(key);
-        if (!n) {
-            if (required) fail(key, "missing; expected a table");
-            static const toml::table empty;
-            return Tbl(empty, file_, qualified(key));
-        }
-        if (!n->is_table()) fail(key, std::string("is a ") + typeName(*n) + "; expected a table");
-        return Tbl(*n->as_table(), file_, qualified(key));
-    }
-    std::vector<Tbl> arrayOfTables(const std::string& key, bool required) const {
-        std::vector<Tbl> out;
-        const toml::node* n = t_.get(key);
-        if (!n) {
-            if (required) fail(key, "missing; expected an array of tables [[" + key + "]]");
-            return out;
-        }
-        if (!n->is_array_of_tables()) fail(key, "expected an array of tables [[" + key + "]]");
-        int i = 0;
-        for (auto&& e : *n->as_array())
-            out.emplace_back(*e.as_table(), file_, qualified(key) + "[" + std::to_string(i++) + "]");
-        return out;
-    }
-    std::vector<double> numbers(const std::string& key) const {
-        const toml::node* n = t_.get(key);
-        std::vector<double> out;
-        if (n && n->is_number()) {
-            out.push_back(*n->value<double>());
-        } else if (n && n->is_array()) {
-            for (auto&& e : *n->as_array()) {
-                if (!e.is_number()) fail(key, "array holds a non-number; expected numbers");
-                out.push_back(*e.value<double>());
-            }
-        } else {
-            fail(key, n ? std::string("is a ") + typeName(*n) + "; expected a number or an array of numbers"
-                        : "missing; expected a number or an array of numbers");
-        }
-        for (double v : out)
-            if (!std::isfinite(v)) fail(key, "holds a non-finite value (nan or inf)");
-        return out;
-    }
-    // An array of strings (absent: empty).
-    std::vector<std::string> strings(const std::string& key) const {
-        std::vector<std::string> out;
-        const toml::node* n = t_.get(key);
-        if (!n) return out;
-        if (!n->is_array()) fail(key, std::string("is a ") + typeName(*n) + "; expected an array of strings");
-        for (auto&& e : *n->as_array()) {
-            if (!e.is_string()) fail(key, "array holds a non-string; expected strings");
-            out.emplace_back(*e.value<std::string>());
-        }
-        return out;
-    }
-    std::vector<std::string> keys() const {
-        std::vector<std::string> out;
-        for (auto&& [k, v] : t_) out.emplace_back(k.str());
-        return out;
-    }
-    const std::string& file() const { return file_; }
-    const std::string& where() const { return where_; }
-
-private:
-    static const char* typeName(const toml::node& n) {
-        switch (n.type()) {
-            case toml::node_type::string: return "string";
-            case toml::node_type::integer: return "integer";
-            case toml::node_type::floating_point: return "number";
-            case toml::node_type::boolean: return "boolean";
-            case toml::node_type::array: return "array";
-            case toml::node_type::table: return "table";
-            default: return "date or time";
-        }
-    }
-    const toml::table& t_;
-    std::string file_, where_;
-};
-
-Provenance readProvenance(const Tbl& t) {
+Provenance readProvenance(const TomlTable& t) {
     Provenance p;
     p.kind = t.str("kind");
     if (!kProvenanceKinds.count(p.kind))
@@ -169,9 +41,9 @@ Provenance readProvenance(const Tbl& t) {
 
 // A quantity: { value = 35.0 | [..], unit = "in-lb/deg", kind = "...", source = "..." }
 // optionally with of_time = { kind = "ramp"|"decay"|"piecewise", ... }.
-Param readParam(const Tbl& parent, const std::string& key, const std::string& si_unit,
+Param readParam(const TomlTable& parent, const std::string& key, const std::string& si_unit,
                 size_t size, bool provenance_required = true) {
-    const Tbl q = parent.sub(key);
+    const TomlTable q = parent.sub(key);
     q.allowOnly({"value", "unit", "kind", "source", "of_time"});
     Param p;
     p.si_unit = si_unit;
@@ -192,7 +64,7 @@ Param readParam(const Tbl& parent, const std::string& key, const std::string& si
     else
         p.origin = {"setting", "run setting"};
     if (q.has("of_time")) {
-        const Tbl f = q.sub("of_time");
+        const TomlTable f = q.sub("of_time");
         f.allowOnly({"kind", "end_value", "t0", "tau", "rate", "times", "values", "time_unit"});
         TimeFunction tf;
         tf.kind = f.str("kind");
@@ -230,13 +102,13 @@ Param readParam(const Tbl& parent, const std::string& key, const std::string& si
     return p;
 }
 
-double readSetting(const Tbl& t, const std::string& key, const std::string& si_unit,
+double readSetting(const TomlTable& t, const std::string& key, const std::string& si_unit,
                    double def) {
     if (!t.has(key)) return def;
     return readParam(t, key, si_unit, 1, false).scalar();
 }
 
-void readLawParams(const Tbl& t, const std::string& type, const std::string& joint,
+void readLawParams(const TomlTable& t, const std::string& type, const std::string& joint,
                    ParamMap& out, bool all_required, const std::set<std::string>& extra_keys) {
     std::set<std::string> allowed = extra_keys;
     for (const auto& info : lawParamInfo(type)) allowed.insert(info.name);
@@ -256,30 +128,18 @@ void readLawParams(const Tbl& t, const std::string& type, const std::string& joi
     }
 }
 
-toml::table parseToml(const std::string& path) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) throw SpecError(path + ": file not found");
-    try {
-        return toml::parse_file(path);
-    } catch (const toml::parse_error& e) {
-        std::ostringstream os;
-        os << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
-        throw SpecError(os.str());
-    }
-}
-
 // [muscle_active] (model/muscle_hill.h): the contractile element of every
 // muscle, "muscle.active.<key>"; `enabled` 0 builds the passive muscles
 // alone. [initial_state] equilibrium = 1: start from the static equilibrium
 // under gravity (model/equilibrium.h).
-void readActiveMuscleParts(const Tbl& top, ModelSpec& m, bool anyMuscle) {
+void readActiveMuscleParts(const TomlTable& top, ModelSpec& m, bool anyMuscle) {
     struct Key {
         const char *name, *si;
         double lo, hi;
     };
     static const Key keys[] = {{"enabled", "1", 0, 1}, {"sigma_max", "N/m^2", 0, 1e7}, {"gamma", "1", 1e-3, 10}, {"v_max", "1/s", 0.1, 100}, {"Af", "1", 1e-3, 10}, {"Flen", "1", 1, 10}, {"tau_act", "s", 1e-4, 1}, {"tau_deact", "s", 1e-4, 1}, {"bracing", "1", 0, 1}, {"reflex", "1", 0, 1}, {"onset", "s", 0, 10}, {"delay", "s", 0, 10}};
     if (top.has("muscle_active")) {
-        const Tbl t = top.sub("muscle_active");
+        const TomlTable t = top.sub("muscle_active");
         if (!anyMuscle) t.fail("enabled", "an active part needs [[muscle]] elements");
         std::set<std::string> allowed;
         for (const Key& k : keys) allowed.insert(k.name);
@@ -292,7 +152,7 @@ void readActiveMuscleParts(const Tbl& top, ModelSpec& m, bool anyMuscle) {
         }
     }
     if (top.has("initial_state")) {
-        const Tbl t = top.sub("initial_state");
+        const TomlTable t = top.sub("initial_state");
         t.allowOnly({"equilibrium"});
         m.params["initial_state.equilibrium"] = readParam(t, "equilibrium", "1", 1);
     }
@@ -305,16 +165,16 @@ void readActiveMuscleParts(const Tbl& top, ModelSpec& m, bool anyMuscle) {
 // one joint's value. [muscle_law] k, a, cap_fraction; each [[muscle]] has
 // origin_body/origin, insertion_body/insertion, area, and mirror = true adds
 // the twin with y negated (names "<name>.L" as given, "<name>.R" mirrored).
-void readSpatialParts(const Tbl& top, ModelSpec& m, const std::set<std::string>& jointNames,
+void readSpatialParts(const TomlTable& top, ModelSpec& m, const std::set<std::string>& jointNames,
                       const std::set<std::string>& bodyNames) {
     std::set<std::string> names;
     for (const auto& i : intervertebralParamInfo()) names.insert(i.name);
     const bool anyElement = top.has("element6");
-    const Tbl def = top.sub("element6_defaults", anyElement);
+    const TomlTable def = top.sub("element6_defaults", anyElement);
     std::set<std::string> defKeys = names;
     defKeys.erase("A");
     if (anyElement) def.allowOnly(defKeys);
-    for (const Tbl& e : top.arrayOfTables("element6", false)) {
+    for (const TomlTable& e : top.arrayOfTables("element6", false)) {
         std::set<std::string> keys = names;
         keys.insert({"joint", "description"});
         e.allowOnly(keys);
@@ -334,7 +194,7 @@ void readSpatialParts(const Tbl& top, ModelSpec& m, const std::set<std::string>&
         m.elements6.push_back(j);
     }
     const bool anyMuscle = top.has("muscle");
-    const Tbl law = top.sub("muscle_law", anyMuscle);
+    const TomlTable law = top.sub("muscle_law", anyMuscle);
     if (anyMuscle) {
         law.allowOnly({"k", "a", "cap_fraction"});
         m.params["muscle.k"] = readParam(law, "k", "N/m^2", 1);
@@ -346,7 +206,7 @@ void readSpatialParts(const Tbl& top, ModelSpec& m, const std::set<std::string>&
     }
     readActiveMuscleParts(top, m, anyMuscle);
     std::set<std::string> muscleNames;
-    for (const Tbl& t : top.arrayOfTables("muscle", false)) {
+    for (const TomlTable& t : top.arrayOfTables("muscle", false)) {
         t.allowOnly({"name", "origin_body", "origin", "insertion_body", "insertion", "area", "mirror", "description"});
         MuscleSpec ms;
         const std::string name = t.str("name");
@@ -380,13 +240,13 @@ void readSpatialParts(const Tbl& top, ModelSpec& m, const std::set<std::string>&
 }  // namespace
 
 ModelSpec loadModel(const std::string& path) {
-    const toml::table root = parseToml(path);
-    const Tbl top(root, path, "");
+    const toml::table root = parseTomlFile(path);
+    const TomlTable top(root, path, "");
     top.allowOnly({"model", "body", "law", "element6_defaults", "element6", "muscle_law", "muscle", "muscle_active",
                    "initial_state"});
     ModelSpec m;
     m.path = path;
-    const Tbl mt = top.sub("model");
+    const TomlTable mt = top.sub("model");
     mt.allowOnly({"id", "title", "description", "frame", "gravity", "source"});
     m.id = mt.str("id");
     m.title = mt.str("title");
@@ -395,7 +255,7 @@ ModelSpec loadModel(const std::string& path) {
     m.params["gravity"] = readParam(mt, "gravity", "m/s^2", 3);
 
     std::set<std::string> names = {"ground"}, jointNames;
-    for (const Tbl& b : top.arrayOfTables("body", true)) {
+    for (const TomlTable& b : top.arrayOfTables("body", true)) {
         b.allowOnly({"name", "parent", "joint", "joint_name", "description", "mass", "com",
                      "inertia", "p_parent", "p_child", "q0", "axis", "x0", "locked", "points",
                      "rest_angle_y", "inertia_products"});
@@ -458,7 +318,7 @@ ModelSpec loadModel(const std::string& path) {
             bs.locked.push_back(c);
         }
         if (b.has("points")) {
-            const Tbl pts = b.sub("points");
+            const TomlTable pts = b.sub("points");
             for (const auto& k : pts.keys()) {
                 m.params[pre + "point." + k] = readParam(pts, k, "m", 3);
                 bs.points.push_back(k);
@@ -467,7 +327,7 @@ ModelSpec loadModel(const std::string& path) {
         names.insert(bs.name);
         m.bodies.push_back(bs);
     }
-    for (const Tbl& l : top.arrayOfTables("law", false)) {
+    for (const TomlTable& l : top.arrayOfTables("law", false)) {
         JointLawSpec ls;
         ls.joint = l.str("joint");
         ls.type = l.str("type");
@@ -486,7 +346,7 @@ ModelSpec loadModel(const std::string& path) {
 
 namespace {
 
-ChannelSpec readChannel(const Tbl& c) {
+ChannelSpec readChannel(const TomlTable& c) {
     c.allowOnly({"name", "quantity", "unit", "body", "relative_to", "point", "joint",
                  "component", "sign", "compare", "convention", "measure"});
     ChannelSpec ch;
@@ -547,9 +407,9 @@ std::vector<std::string> splitList(const std::string& s) {
 
 // [[...free]] under t ([diagnosis] or a variant): the parameters a fit may
 // change, each a scale on nominal values or a value in the parameters' unit.
-std::vector<FreeParamSpec> readFreeParams(const Tbl& t, const CaseSpec& cs) {
+std::vector<FreeParamSpec> readFreeParams(const TomlTable& t, const CaseSpec& cs) {
     std::vector<FreeParamSpec> out;
-    for (const Tbl& f : t.arrayOfTables("free", false)) {
+    for (const TomlTable& f : t.arrayOfTables("free", false)) {
         f.allowOnly({"name", "mode", "params", "lo", "hi"});
         FreeParamSpec fp;
         fp.name = f.str("name");
@@ -581,7 +441,7 @@ std::vector<FreeParamSpec> readFreeParams(const Tbl& t, const CaseSpec& cs) {
 }
 
 // [diagnosis]: free parameters and what the effects act on (docs/case-format.md).
-void readDiagnosis(const Tbl& d, CaseSpec& cs) {
+void readDiagnosis(const TomlTable& d, CaseSpec& cs) {
     d.allowOnly({"free", "joints", "upper_joint", "head_body", "noise_db", "axial_compliance_variant",
                  "axial_compliance_free", "stiffness_params", "damping_params", "base_rotation"});
     for (const char* key : {"stiffness_params", "damping_params"}) {
@@ -609,8 +469,8 @@ void readDiagnosis(const Tbl& d, CaseSpec& cs) {
         }
     }
     if (d.has("base_rotation")) {
-        const Tbl brt = d.sub("base_rotation");
-        const Tbl* br = &brt;
+        const TomlTable brt = d.sub("base_rotation");
+        const TomlTable* br = &brt;
         br->allowOnly({"file", "column", "pivot"});
         const std::string path = (fs::path(cs.dir) / br->str("file")).lexically_normal().string();
         const CsvTable t = readCsv(path);
@@ -637,7 +497,7 @@ void readDiagnosis(const Tbl& d, CaseSpec& cs) {
 namespace {
 // "dir/*.csv": every matching file (relative to the case folder), sorted;
 // a '*' in the file name only. None is an error.
-std::vector<std::string> globFiles(const Tbl& t, const std::string& key, const std::string& case_dir) {
+std::vector<std::string> globFiles(const TomlTable& t, const std::string& key, const std::string& case_dir) {
     const std::string pat = t.str(key);
     const fs::path pp(pat);
     const std::string fname = pp.filename().string();
@@ -661,7 +521,7 @@ std::vector<std::string> globFiles(const Tbl& t, const std::string& key, const s
 
 // [reference] run_inputs = { files = "input/runs/*.csv", variants = [...] }:
 // each run's own input, matched to the runs by file stem.
-void readRunInputs(const Tbl& ri, CaseSpec& cs) {
+void readRunInputs(const TomlTable& ri, CaseSpec& cs) {
     ri.allowOnly({"files", "variants"});
     if (cs.reference.runs.empty()) ri.fail("files", "run inputs need [reference] runs to match");
     const std::vector<std::string> files = globFiles(ri, "files", cs.dir);
@@ -682,7 +542,7 @@ void readRunInputs(const Tbl& ri, CaseSpec& cs) {
     }
 }
 
-InputExtraSpec readInputExtra(const Tbl& xt, const CaseSpec& cs) {
+InputExtraSpec readInputExtra(const TomlTable& xt, const CaseSpec& cs) {
     xt.allowOnly({"motion", "file", "column", "axis", "pivot", "variants", "sign_convention", "provenance"});
     if (cs.input.kind != "translational")
         xt.fail("motion", "further base motions need a translational [input] (the base on a slider)");
@@ -724,7 +584,7 @@ InputExtraSpec readInputExtra(const Tbl& xt, const CaseSpec& cs) {
 
 // [injury] (model/spec.h InjurySpec): channel names checked against the
 // case's channels, their SI units and, for Nij, the load components it needs.
-static void readInjury(const Tbl& t, CaseSpec& cs) {
+static void readInjury(const TomlTable& t, CaseSpec& cs) {
     t.allowOnly({"head_accel", "upper_neck", "nij", "nij_label", "condyle_offset", "note"});
     InjurySpec& in = cs.injury;
     in.present = true;
@@ -733,7 +593,7 @@ static void readInjury(const Tbl& t, CaseSpec& cs) {
             if (c.name == name) return &c;
         return nullptr;
     };
-    auto need = [&](const Tbl& where, const std::string& key, const std::string& name, const std::string& si,
+    auto need = [&](const TomlTable& where, const std::string& key, const std::string& name, const std::string& si,
                     const char* what) {
         const ChannelSpec* c = channelOf(name);
         if (!c) where.fail(key, "'" + name + "' is not a channel of this case");
@@ -758,7 +618,7 @@ static void readInjury(const Tbl& t, CaseSpec& cs) {
         }
     }
     if (t.has("upper_neck")) {
-        const Tbl u = t.sub("upper_neck");
+        const TomlTable u = t.sub("upper_neck");
         u.allowOnly({"force_x", "force_y", "force_z", "moment_x", "moment_y"});
         for (auto [key, field] : {std::pair<const char*, std::string*>{"force_x", &in.force_x},
                                   {"force_y", &in.force_y},
@@ -811,11 +671,11 @@ CaseSpec loadCase(const std::string& case_dir) {
     CaseSpec cs;
     cs.dir = case_dir;
     cs.path = (fs::path(case_dir) / "case.toml").string();
-    const toml::table root = parseToml(cs.path);
-    const Tbl top(root, cs.path, "");
+    const toml::table root = parseTomlFile(cs.path);
+    const TomlTable top(root, cs.path, "");
     top.allowOnly({"case", "input", "simulation", "scoring", "reference", "channel",
                    "requirement", "variant", "diagnosis", "xy_plot", "peer", "injury"});
-    const Tbl c = top.sub("case");
+    const TomlTable c = top.sub("case");
     c.allowOnly({"id", "title", "seed", "description", "model", "default_variant", "series", "severity",
                  "series_peaks"});
     cs.series = c.str("series", false);
@@ -829,7 +689,7 @@ CaseSpec loadCase(const std::string& case_dir) {
     const std::string modelPath = (fs::path(case_dir) / cs.model_file).lexically_normal().string();
     cs.model = loadModel(modelPath);
 
-    const Tbl in = top.sub("input");
+    const TomlTable in = top.sub("input");
     in.allowOnly({"file", "column", "kind", "drives", "radius", "initial_speed", "direction",
                   "measure", "sign_convention", "provenance", "extra"});
     cs.input.file = in.str("file");
@@ -864,7 +724,7 @@ CaseSpec loadCase(const std::string& case_dir) {
     cs.input.sign_convention = in.str("sign_convention");
     cs.input.origin = readProvenance(in.sub("provenance"));
 
-    const Tbl sim = top.sub("simulation", false);
+    const TomlTable sim = top.sub("simulation", false);
     sim.allowOnly({"t_end", "output_dt", "integrator", "accuracy", "max_steps"});
     cs.sim.t_end = readSetting(sim, "t_end", "s", cs.sim.t_end);
     cs.sim.output_dt = readSetting(sim, "output_dt", "s", cs.sim.output_dt);
@@ -886,10 +746,10 @@ CaseSpec loadCase(const std::string& case_dir) {
         sim.fail("accuracy", "is " + formatSi({cs.sim.accuracy}, "") + "; expected 0 < accuracy < 0.1");
 
     // After [simulation]: an extra input must cover t_end.
-    const std::vector<Tbl> extraTbls = in.arrayOfTables("extra", false);
-    for (const Tbl& xt : extraTbls) cs.input.extra.push_back(readInputExtra(xt, cs));
+    const std::vector<TomlTable> extraTbls = in.arrayOfTables("extra", false);
+    for (const TomlTable& xt : extraTbls) cs.input.extra.push_back(readInputExtra(xt, cs));
 
-    const Tbl sc = top.sub("scoring", false);
+    const TomlTable sc = top.sub("scoring", false);
     sc.allowOnly({"interval", "cfc", "filter"});
     cs.scoring.t_end = cs.sim.t_end;
     if (sc.has("interval")) {
@@ -904,7 +764,7 @@ CaseSpec loadCase(const std::string& case_dir) {
         sc.fail("cfc", "expected 0 (no filter), 60, 180, 600 or 1000");
     cs.scoring.filter_variant = sc.str("filter", false, cs.scoring.filter_variant);
 
-    const Tbl ref = top.sub("reference", false);
+    const TomlTable ref = top.sub("reference", false);
     ref.allowOnly({"file", "label", "provenance", "runs", "corridor", "self_variant", "run_inputs"});
     cs.reference.file = ref.str("file", false);
     cs.reference.self_variant = ref.str("self_variant", false);
@@ -912,32 +772,32 @@ CaseSpec loadCase(const std::string& case_dir) {
     if (ref.has("provenance")) cs.reference.origin = readProvenance(ref.sub("provenance"));
     if (ref.has("runs")) cs.reference.runs = globFiles(ref, "runs", case_dir);
     if (ref.has("run_inputs")) readRunInputs(ref.sub("run_inputs"), cs);
-    for (const Tbl& ct : ref.arrayOfTables("corridor", false)) {
+    for (const TomlTable& ct : ref.arrayOfTables("corridor", false)) {
         ct.allowOnly({"file", "method"});
         cs.reference.corridors.push_back({ct.str("file"), ct.str("method")});
     }
 
     std::set<std::string> chNames;
-    for (const Tbl& ct : top.arrayOfTables("channel", true)) {
+    for (const TomlTable& ct : top.arrayOfTables("channel", true)) {
         ChannelSpec ch = readChannel(ct);
         if (!chNames.insert(ch.name).second) ct.fail("name", "'" + ch.name + "' is used twice");
         cs.channels.push_back(ch);
     }
     for (const auto& name : cs.series_peaks)
         if (!chNames.count(name)) c.fail("series_peaks", "'" + name + "' is not a channel of this case");
-    for (const Tbl& xt : top.arrayOfTables("xy_plot", false)) {
+    for (const TomlTable& xt : top.arrayOfTables("xy_plot", false)) {
         xt.allowOnly({"name", "x", "y", "title"});
         XYPlotSpec xp{xt.str("name"), xt.str("x"), xt.str("y"), xt.str("title", false)};
         if (!chNames.count(xp.x)) xt.fail("x", "'" + xp.x + "' is not a channel of this case");
         if (!chNames.count(xp.y)) xt.fail("y", "'" + xp.y + "' is not a channel of this case");
         cs.xy_plots.push_back(xp);
     }
-    for (const Tbl& pt : top.arrayOfTables("peer", false)) {
+    for (const TomlTable& pt : top.arrayOfTables("peer", false)) {
         pt.allowOnly({"name", "file", "label", "provenance", "window_factor", "channels"});
         PeerSpec p{pt.str("name"), pt.str("file"), pt.str("label", false), readProvenance(pt.sub("provenance")), pt.num("window_factor", false, 1.2), {}};
         if (p.origin.kind != "model_result" && p.origin.kind != "published")
             pt.fail("provenance", "kind '" + p.origin.kind + "'; expected model_result (a peer model's result)");
-        const Tbl chs = pt.sub("channels");
+        const TomlTable chs = pt.sub("channels");
         for (const auto& name : chs.keys()) {
             if (!chNames.count(name)) chs.fail(name, "'" + name + "' is not a channel of this case");
             for (const auto& other : cs.peers)
@@ -953,7 +813,7 @@ CaseSpec loadCase(const std::string& case_dir) {
         cs.peers.push_back(p);
     }
     if (top.has("injury")) readInjury(top.sub("injury"), cs);
-    for (const Tbl& rt : top.arrayOfTables("requirement", false)) {
+    for (const TomlTable& rt : top.arrayOfTables("requirement", false)) {
         RequirementSpec r;
         rt.allowOnly({"id", "kind", "channel", "other_channel", "text", "level", "time",
                       "time_tol", "value", "value_tol", "lo", "hi", "window", "variants", "provenance",
@@ -1012,9 +872,9 @@ CaseSpec loadCase(const std::string& case_dir) {
         cs.requirements.push_back(r);
     }
     if (top.has("variant")) {
-        const Tbl vt = top.sub("variant");
+        const TomlTable vt = top.sub("variant");
         for (const auto& name : vt.keys()) {
-            const Tbl v = vt.sub(name);
+            const TomlTable v = vt.sub(name);
             v.allowOnly({"description", "set", "law", "lock", "unlock", "params", "free"});
             VariantSpec vs;
             vs.name = name;
@@ -1034,7 +894,7 @@ CaseSpec loadCase(const std::string& case_dir) {
                                     "'" + jc + "'; expected JOINT.rotation or JOINT.translation of a joint that has it");
                 }
             if (v.has("set")) {
-                const Tbl s = v.sub("set");
+                const TomlTable s = v.sub("set");
                 for (const auto& pname : s.keys()) {
                     const auto it = cs.model.params.find(pname);
                     if (it == cs.model.params.end())
@@ -1046,7 +906,7 @@ CaseSpec loadCase(const std::string& case_dir) {
                 }
             }
             if (v.has("law")) {
-                const Tbl l = v.sub("law");
+                const TomlTable l = v.sub("law");
                 const toml::node* jn = nullptr;
                 (void)jn;
                 std::vector<std::string> joints;
