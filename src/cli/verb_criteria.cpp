@@ -120,12 +120,12 @@ void addCriteriaVerb(CLI::App& app) {
             out["Nij"] = {{"max", n.nij_max}, {"time_s", n.time}, {"mode", n.mode}, {"NTE", n.nte}, {"NTF", n.ntf}, {"NCE", n.nce}, {"NCF", n.ncf}, {"intercepts",
                                                                                                                                                      "Hybrid III 50th: 6806 N tension, 6160 N compression, "
                                                                                                                                                      "310 N m flexion, 135 N m extension; Moc = My - 0.01778 m Fx"}};
-            out["neck_peaks"] = {{"tension_N", np.tension_N}, {"tension_time_s", np.tension_time}, {"compression_N", np.compression_N}, {"compression_time_s", np.compression_time}, {"shear_N", np.shear_N}, {"shear_time_s", np.shear_time}, {"flexion_Nm", np.flexion_Nm}, {"flexion_time_s", np.flexion_time}, {"extension_Nm", np.extension_Nm}, {"extension_time_s", np.extension_time}};
+            out["neck_peaks"] = {{"tension_N", np.tension.value}, {"tension_time_s", np.tension.time}, {"compression_N", np.compression.value}, {"compression_time_s", np.compression.time}, {"shear_N", np.shear.value}, {"shear_time_s", np.shear.time}, {"flexion_Nm", np.flexion.value}, {"flexion_time_s", np.flexion.time}, {"extension_Nm", np.extension.value}, {"extension_time_s", np.extension.time}};
             text << "  Nij " << n.nij_max << " (" << n.mode << ") at " << n.time << " s;  NTE "
                  << n.nte << " NTF " << n.ntf << " NCE " << n.nce << " NCF " << n.ncf << "\n"
-                 << "  neck: tension " << np.tension_N << " N, compression " << np.compression_N
-                 << " N, shear " << np.shear_N << " N, flexion " << np.flexion_Nm
-                 << " N m, extension " << np.extension_Nm << " N m (occipital condyle)\n";
+                 << "  neck: tension " << np.tension.value << " N, compression " << np.compression.value
+                 << " N, shear " << np.shear.value << " N, flexion " << np.flexion.value
+                 << " N m, extension " << np.extension.value << " N m (occipital condyle)\n";
         }
         std::cout << (*json ? out.dump(2) + "\n" : text.str());
     });

@@ -59,15 +59,6 @@ std::vector<double> filtered(const Series& s, double dt, const std::string& chan
     return y;
 }
 
-void addPeak(InjuryOutputs& out, const Series& s, const std::string& name, const char* unit,
-             const std::vector<double>& y, double sense, const std::string& channel, int cfc) {
-    InjuryPeak p{name, unit, 0.0, s.t.front(), channel, cfc};
-    for (size_t i = 0; i < y.size(); ++i)
-        if (sense * y[i] > p.value) p.value = sense * y[i], p.time = s.t[i];
-    p.at_end = p.value > 0 && p.time >= s.t.back();
-    out.neck.push_back(p);
-}
-
 int appliedCfc(const InjuryOutputs& out, const std::string& channel, const std::string& role) {
     for (const auto& f : out.filters)
         if (f.channel == channel && f.role == role) return f.applied ? f.prescribed : 0;
@@ -112,36 +103,23 @@ InjuryOutputs computeInjuryOutputs(const InjurySpec& spec, const Series& s) {
     if (!spec.force_z.empty()) fz = filtered(s, dt, spec.force_z, "force", out);
     if (!spec.moment_x.empty()) mx = filtered(s, dt, spec.moment_x, "moment", out);
     if (!spec.moment_y.empty()) my = filtered(s, dt, spec.moment_y, "moment", out);
-    if (!fz.empty()) {
-        const int c = appliedCfc(out, spec.force_z, "force");
-        addPeak(out, s, "tension", "N", fz, +1, spec.force_z, c);
-        addPeak(out, s, "compression", "N", fz, -1, spec.force_z, c);
-    }
-    if (!fx.empty() || !fy.empty()) {
-        std::vector<double> shear(s.t.size(), 0.0);
-        std::string from;
-        for (const auto* v : {&fx, &fy})
-            if (!v->empty())
-                for (size_t i = 0; i < shear.size(); ++i) shear[i] += (*v)[i] * (*v)[i];
-        for (double& x : shear) x = std::sqrt(x);
-        from = !fx.empty() && !fy.empty() ? spec.force_x + " + " + spec.force_y : (!fx.empty() ? spec.force_x : spec.force_y);
-        const int c = !fx.empty() ? appliedCfc(out, spec.force_x, "force") : appliedCfc(out, spec.force_y, "force");
-        addPeak(out, s, "shear", "N", shear, +1, from, c);
-    }
-    if (!my.empty()) {
-        // About the occipital condyles: Moc = My - d Fx.
-        std::vector<double> moc = my;
-        if (spec.condyle_offset != 0 && !fx.empty())
-            for (size_t i = 0; i < moc.size(); ++i) moc[i] -= spec.condyle_offset * fx[i];
-        const int c = appliedCfc(out, spec.moment_y, "moment");
-        addPeak(out, s, "flexion", "N m", moc, +1, spec.moment_y, c);
-        addPeak(out, s, "extension", "N m", moc, -1, spec.moment_y, c);
-    }
-    if (!mx.empty()) {
-        const int c = appliedCfc(out, spec.moment_x, "moment");
-        addPeak(out, s, "lateral_head_bent_left", "N m", mx, +1, spec.moment_x, c);
-        addPeak(out, s, "lateral_head_bent_right", "N m", mx, -1, spec.moment_x, c);
-    }
+    const NeckPeaks np = calcNeckPeaks(s.t, NeckLoadSeries{fx, fy, fz, mx, my, spec.condyle_offset});
+    auto add = [&](const char* name, const char* unit, const NeckPeak& p, const std::string& channel, int cfc) {
+        if (p.present) out.neck.push_back({name, unit, p.value, p.time, channel, cfc, p.at_end});
+    };
+    const int cfz = appliedCfc(out, spec.force_z, "force");
+    add("tension", "N", np.tension, spec.force_z, cfz);
+    add("compression", "N", np.compression, spec.force_z, cfz);
+    const std::string shear_from = !fx.empty() && !fy.empty() ? spec.force_x + " + " + spec.force_y
+                                                              : (!fx.empty() ? spec.force_x : spec.force_y);
+    add("shear", "N", np.shear, shear_from,
+        !fx.empty() ? appliedCfc(out, spec.force_x, "force") : appliedCfc(out, spec.force_y, "force"));
+    const int cmy = appliedCfc(out, spec.moment_y, "moment");
+    add("flexion", "N m", np.flexion, spec.moment_y, cmy);
+    add("extension", "N m", np.extension, spec.moment_y, cmy);
+    const int cmx = appliedCfc(out, spec.moment_x, "moment");
+    add("lateral_head_bent_left", "N m", np.lateral_bent_left, spec.moment_x, cmx);
+    add("lateral_head_bent_right", "N m", np.lateral_bent_right, spec.moment_x, cmx);
     if (!spec.nij.empty()) {
         // Nij from Fx, Fz, My each at CFC 600 (FMVSS 208 S6.6).
         auto nijChannel = [&](const std::string& name) { return filtered(s, dt, name, "nij", out); };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "signal/series_check.h"
 
@@ -131,29 +132,54 @@ NijResult calcNij(const std::vector<double>& t, const std::vector<double>& Fx_N,
     return res;
 }
 
+NeckPeaks calcNeckPeaks(const std::vector<double>& t, const NeckLoadSeries& L) {
+    const std::pair<const std::vector<double>*, const char*> given[] = {
+        {&L.Fx_N, "calcNeckPeaks Fx"}, {&L.Fy_N, "calcNeckPeaks Fy"}, {&L.Fz_N, "calcNeckPeaks Fz"}, {&L.Mx_Nm, "calcNeckPeaks Mx"}, {&L.My_Nm, "calcNeckPeaks My"}};
+    checkTimeAxis(t, "calcNeckPeaks");
+    for (const auto& [y, what] : given)
+        if (!y->empty()) checkSeries(t, *y, what);
+    // The maximum of sense * y (its first sample on ties), at_end when that
+    // sample is the last.
+    auto peak = [&t](const std::vector<double>& y, double sense) {
+        NeckPeak p;
+        p.present = !y.empty();
+        p.time = t.front();
+        for (std::size_t i = 0; i < y.size(); ++i)
+            if (sense * y[i] > p.value) p.value = sense * y[i], p.time = t[i];
+        p.at_end = p.value > 0 && p.time >= t.back();
+        return p;
+    };
+    NeckPeaks p;
+    p.tension = peak(L.Fz_N, +1);
+    p.compression = peak(L.Fz_N, -1);
+    if (!L.Fx_N.empty() || !L.Fy_N.empty()) {
+        std::vector<double> shear(t.size(), 0.0);
+        for (const auto* v : {&L.Fx_N, &L.Fy_N})
+            if (!v->empty())
+                for (std::size_t i = 0; i < shear.size(); ++i) shear[i] += (*v)[i] * (*v)[i];
+        for (double& x : shear) x = std::sqrt(x);
+        p.shear = peak(shear, +1);
+    }
+    if (!L.My_Nm.empty()) {
+        // About the occipital condyles: Moc = My - d Fx.
+        std::vector<double> moc = L.My_Nm;
+        if (L.condyle_offset_m != 0 && !L.Fx_N.empty())
+            for (std::size_t i = 0; i < moc.size(); ++i) moc[i] -= L.condyle_offset_m * L.Fx_N[i];
+        p.flexion = peak(moc, +1);
+        p.extension = peak(moc, -1);
+    }
+    p.lateral_bent_left = peak(L.Mx_Nm, +1);
+    p.lateral_bent_right = peak(L.Mx_Nm, -1);
+    return p;
+}
+
 NeckPeaks calcNeckPeaks(const std::vector<double>& t, const std::vector<double>& Fx_N,
                         const std::vector<double>& Fz_N, const std::vector<double>& My_Nm,
                         double condyle_offset_m) {
     checkSeries(t, Fx_N, "calcNeckPeaks Fx");
     checkSeries(t, Fz_N, "calcNeckPeaks Fz");
     checkSeries(t, My_Nm, "calcNeckPeaks My");
-    NeckPeaks p{};
-    p.tension_time = p.compression_time = p.shear_time = p.flexion_time = p.extension_time = t[0];
-    auto track = [&](double value, double time, double& peak, double& peak_time) {
-        if (value > peak) {
-            peak = value;
-            peak_time = time;
-        }
-    };
-    for (std::size_t i = 0; i < t.size(); ++i) {
-        const double moc = My_Nm[i] - condyle_offset_m * Fx_N[i];
-        track(Fz_N[i], t[i], p.tension_N, p.tension_time);
-        track(-Fz_N[i], t[i], p.compression_N, p.compression_time);
-        track(std::abs(Fx_N[i]), t[i], p.shear_N, p.shear_time);
-        track(moc, t[i], p.flexion_Nm, p.flexion_time);
-        track(-moc, t[i], p.extension_Nm, p.extension_time);
-    }
-    return p;
+    return calcNeckPeaks(t, NeckLoadSeries{Fx_N, {}, Fz_N, {}, My_Nm, condyle_offset_m});
 }
 
 }  // namespace neckval

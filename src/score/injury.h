@@ -55,14 +55,33 @@ NijResult calcNij(const std::vector<double>& t, const std::vector<double>& Fx_N,
                   const NijIntercepts& intercepts = {});
 
 // Peak upper-neck loads (samples, first occurrence on ties). Forces in N,
-// moments in N m (occipital condyle moment, as for Nij), times in s.
-struct NeckPeaks {
-    double tension_N, tension_time;          // max Fz (0 if Fz never > 0)
-    double compression_N, compression_time;  // max -Fz, reported positive
-    double shear_N, shear_time;              // max |Fx|
-    double flexion_Nm, flexion_time;         // max Moc
-    double extension_Nm, extension_time;     // max -Moc, reported positive
+// moments in N m, times in s; SAE J211 upper-neck signs (Fz > 0 tension,
+// My > 0 flexion, Mx > 0 the head bent toward its left shoulder). Each
+// peak is the maximum of its sense, reported positive: 0 at t[0] if the
+// sense never occurs. A peak is present when its channels are given (an
+// empty series: not measured).
+struct NeckPeak {
+    bool present = false;
+    double value = 0;     // N or N m
+    double time = 0;      // s
+    bool at_end = false;  // value > 0 on the last sample: the run ends rising, no peak
 };
+struct NeckPeaks {
+    NeckPeak tension;             // max Fz
+    NeckPeak compression;         // max -Fz
+    NeckPeak shear;               // max |(Fx, Fy)| (Fx or Fy alone: its magnitude)
+    NeckPeak flexion;             // max Moc, Moc = My - condyle_offset_m Fx (My alone without Fx)
+    NeckPeak extension;           // max -Moc
+    NeckPeak lateral_bent_left;   // max Mx
+    NeckPeak lateral_bent_right;  // max -Mx
+};
+// The upper-neck channels on the time grid t; an empty one is not measured.
+struct NeckLoadSeries {
+    std::vector<double> Fx_N, Fy_N, Fz_N, Mx_Nm, My_Nm;
+    double condyle_offset_m = 0.01778;  // m, load cell to occipital condyles (0: My as measured)
+};
+NeckPeaks calcNeckPeaks(const std::vector<double>& t, const NeckLoadSeries& loads);
+// Fx, Fz and My all given (no Fy, no Mx).
 NeckPeaks calcNeckPeaks(const std::vector<double>& t, const std::vector<double>& Fx_N,
                         const std::vector<double>& Fz_N, const std::vector<double>& My_Nm,
                         double condyle_offset_m = 0.01778);

@@ -155,15 +155,81 @@ TEST(Nij, HandCases) {
 TEST(NeckPeaks, HandCase) {
     const std::vector<double> t{0, 1, 2, 3};
     const NeckPeaks p = calcNeckPeaks(t, {0, -200, 100, 0}, {500, -800, 1200, 0}, {10, -20, 5, 30}, 0.01778);
-    EXPECT_EQ(p.tension_N, 1200);
-    EXPECT_EQ(p.tension_time, 2);
-    EXPECT_EQ(p.compression_N, 800);
-    EXPECT_EQ(p.compression_time, 1);
-    EXPECT_EQ(p.shear_N, 200);
-    EXPECT_NEAR(p.flexion_Nm, 30, 1e-12);
-    EXPECT_EQ(p.flexion_time, 3);
-    EXPECT_NEAR(p.extension_Nm, 20 - 0.01778 * 200, 1e-12);  // Moc = -20 - 0.01778 * (-200)
-    EXPECT_EQ(p.extension_time, 1);
+    EXPECT_EQ(p.tension.value, 1200);
+    EXPECT_EQ(p.tension.time, 2);
+    EXPECT_EQ(p.compression.value, 800);
+    EXPECT_EQ(p.compression.time, 1);
+    EXPECT_EQ(p.shear.value, 200);
+    EXPECT_NEAR(p.flexion.value, 30, 1e-12);
+    EXPECT_EQ(p.flexion.time, 3);
+    EXPECT_NEAR(p.extension.value, 20 - 0.01778 * 200, 1e-12);  // Moc = -20 - 0.01778 * (-200)
+    EXPECT_EQ(p.extension.time, 1);
+}
+
+// The channels injury_outputs gives (Fx, Fy, Fz, Mx, My, any of them
+// absent) on a hand-made 6-sample series whose peaks are known by
+// construction. Values and times are samples, so they are compared exactly
+// where no arithmetic touches them; the shear 3-4-5 resultant and the
+// condyle moment My - d Fx go through one multiply-add each and are held to
+// 1e-12 N / N m (a few ulps of values below 1e4).
+TEST(NeckPeaks, LateralShearLateralMomentAndEndOfRun) {
+    const std::vector<double> t{0, 0.001, 0.002, 0.003, 0.004, 0.005};  // s
+    NeckLoadSeries L;
+    L.Fx_N = {0, 30, -60, 10, 0, 0};
+    L.Fy_N = {0, -40, 80, 0, 0, 90};        // |(Fx, Fy)|: 0, 50, 100, 10, 0, 90
+    L.Fz_N = {0, 100, -50, 300, 200, 400};  // the largest tension on the last sample
+    L.Mx_Nm = {0, 5, -12, 3, 8, -4};
+    L.My_Nm = {0, 10, -20, 4, 2, 1};
+    L.condyle_offset_m = 0.02;
+    const NeckPeaks p = calcNeckPeaks(t, L);
+    EXPECT_TRUE(p.tension.present);
+    EXPECT_EQ(p.tension.value, 400);
+    EXPECT_EQ(p.tension.time, 0.005);
+    EXPECT_TRUE(p.tension.at_end);  // still rising when the run ends: no peak
+    EXPECT_EQ(p.compression.value, 50);
+    EXPECT_EQ(p.compression.time, 0.002);
+    EXPECT_FALSE(p.compression.at_end);
+    EXPECT_NEAR(p.shear.value, 100, 1e-12);  // Fx -60, Fy 80: the lateral shear counts
+    EXPECT_EQ(p.shear.time, 0.002);
+    EXPECT_FALSE(p.shear.at_end);
+    EXPECT_EQ(p.lateral_bent_left.value, 8);
+    EXPECT_EQ(p.lateral_bent_left.time, 0.004);
+    EXPECT_EQ(p.lateral_bent_right.value, 12);
+    EXPECT_EQ(p.lateral_bent_right.time, 0.002);
+    EXPECT_FALSE(p.lateral_bent_right.at_end);
+    // Moc = My - 0.02 Fx: 0, 9.4, -18.8, 3.8, 2, 1.
+    EXPECT_NEAR(p.flexion.value, 10 - 0.02 * 30, 1e-12);
+    EXPECT_EQ(p.flexion.time, 0.001);
+    EXPECT_NEAR(p.extension.value, 20 - 0.02 * 60, 1e-12);
+    EXPECT_EQ(p.extension.time, 0.002);
+
+    // Fy alone (no Fx): the shear is |Fy| and Moc is My as measured; the
+    // lateral moment absent: no lateral peaks.
+    NeckLoadSeries side;
+    side.Fy_N = L.Fy_N;
+    side.My_Nm = L.My_Nm;
+    const NeckPeaks q = calcNeckPeaks(t, side);
+    EXPECT_FALSE(q.tension.present);
+    EXPECT_FALSE(q.lateral_bent_left.present);
+    EXPECT_EQ(q.shear.value, 90);
+    EXPECT_EQ(q.shear.time, 0.005);
+    EXPECT_TRUE(q.shear.at_end);
+    EXPECT_EQ(q.flexion.value, 10);
+    EXPECT_EQ(q.extension.value, 20);
+
+    // A sense that never occurs: 0 at t[0], not at the end.
+    NeckLoadSeries tensile;
+    tensile.Fz_N = {0, 1, 2, 1, 0, 0};
+    const NeckPeaks r = calcNeckPeaks(t, tensile);
+    EXPECT_EQ(r.compression.value, 0);
+    EXPECT_EQ(r.compression.time, 0);
+    EXPECT_FALSE(r.compression.at_end);
+    EXPECT_EQ(r.tension.value, 2);
+    EXPECT_EQ(r.tension.time, 0.002);
+
+    // A series of another length is refused.
+    tensile.Mx_Nm = {1, 2};
+    EXPECT_THROW(calcNeckPeaks(t, tensile), std::invalid_argument);
 }
 
 }  // namespace
