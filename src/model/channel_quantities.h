@@ -5,7 +5,7 @@
 // quantity's stage from it and docs/case-format.md's table is generated
 // from it (tests/model/test_channel_table checks the docs and that the
 // builder computes every quantity). Adding a quantity: one entry here, its
-// computation in model/builder.cpp (or builder_spatial.cpp) and a test.
+// computation in model/builder_channels.cpp (or builder_spatial.cpp) and a test.
 #pragma once
 #include <string>
 #include <vector>
