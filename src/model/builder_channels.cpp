@@ -1,7 +1,8 @@
 // The output channels of a built model: each ChannelSpec looked up once
 // (bodies, stations, state slots and laws found by name, model/builder.h),
-// then read from a state; the channel-quantity table
-// (model/channel_quantities.h) says which stage each needs.
+// then read from a state. The channel-quantity table
+// (model/channel_quantity_entries.h) gives each quantity its stage and the
+// function that prepares it; prepare() looks the quantity up and calls it.
 #include "model/builder.h"
 
 #include <Simbody.h>
@@ -17,6 +18,7 @@
 namespace neckval {
 using namespace SimTK;
 using builder_detail::PreparedChannel;
+using Impl = SimbodyModel::Impl;
 
 int SimbodyModel::findChannelLevel(const ChannelSpec& ch) const {
     // The laws read q, u, t and their history straight from the state; the
@@ -40,107 +42,142 @@ void SimbodyModel::recordInitialPositions(const State& s) {
     }
 }
 
-PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
-    Prepared p;
-    const std::string& q = ch.quantity;
-    const ChannelQuantityInfo* info = findChannelQuantity(q);
-    if (info && info->spatial) return p;  // spatial->calcChannel computes it
-    auto ix = [&](const std::string& body) { return mob(body).getMobilizedBodyIndex(); };
-    if (q == "relative_angle" || q == "body_angle") {
-        p.kind = q == "body_angle" ? Prepared::BodyAngle : Prepared::RelativeAngle;
-        p.body = ix(ch.body);
-        if (p.kind == Prepared::RelativeAngle) p.ref = ix(ch.relative_to);
-    } else if (q == "joint_angle" || q == "joint_slide") {
-        const bool rot = q == "joint_angle";
-        const auto it = coords.find(ch.joint + (rot ? ".rotation" : ".translation"));
-        const BodySpec* b = spec.bodyByJoint(ch.joint);
-        if (!b) throw std::invalid_argument("channel '" + ch.name + "': no joint '" + ch.joint + "'");
-        if (it != coords.end()) {
-            p.kind = Prepared::JointCoordinate;
-            p.qx = matter.getMobilizedBody(it->second.mbx).getFirstQIndex(system.getDefaultState()) + it->second.index;
-        } else {
-            p.kind = Prepared::LockedCoordinate;  // held at its initial value
-            p.value = param(b->name + (rot ? ".q0" : ".x0"), 0);
-        }
-    } else if (q == "joint_moment" || q == "joint_force") {
-        // The laws' resistive moment (force) on the free coordinate; 0 when
-        // the coordinate is locked (a constraint, not a law, holds it).
-        p.kind = Prepared::JointLaw;
-        const bool rot = q == "joint_moment";
-        for (const auto& e : laws)
-            if (e.joint == ch.joint && e.rotational == rot) p.laws.push_back(&e);
-    } else if (q == "angular_velocity" || q == "angular_acceleration") {
-        p.kind = q == "angular_velocity" ? Prepared::AngularVelocity : Prepared::AngularAcceleration;
-        p.body = ix(ch.body);
-        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
-    } else if (q == "point_acceleration") {
-        p.kind = Prepared::PointAcceleration;
-        const std::string& comp = ch.component;
-        p.accelerometer = ch.measure == "accelerometer";
-        p.body = ix(ch.body);
-        p.station = station(ch.body, ch.point);
-        if (!ch.relative_to.empty()) p.ref = ix(ch.relative_to);
-        if (comp == "x") p.component = 0;
-        else if (comp == "y") p.component = 1;
-        else if (comp == "z") p.component = 2;
-        else if (comp == "resultant") p.component = 3;
-        else throw std::invalid_argument("channel '" + ch.name + "': component '" + comp + "'; expected x, y, z or resultant");
-    } else if (q == "chordal_displacement") {
-        p.kind = Prepared::Chordal;
-        p.body = ix(ch.body);
-        p.station = station(ch.body, ch.point);
-        p.ref = ix(ch.relative_to);
-        p.key = ch.body + "." + (ch.point.empty() ? "com" : ch.point) + "|" + ch.relative_to;
-    } else if (q == "input_acceleration") {
-        p.kind = Prepared::InputAcceleration;
-    } else if (q == "input_velocity") {
-        p.kind = Prepared::InputVelocity;
-    } else {
-        throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + q + "'");
+namespace {
+
+// The planar quantities, one function each, named by their table entries:
+// each looks up the channel's names in the built model and returns what it
+// reads from a state (before the channel's sign). The Impl they capture
+// outlives its prepared channels (SimbodyModel owns both).
+
+double angleZ(const Rotation& R) { return std::atan2(R[1][0], R[0][0]); }
+
+PreparedChannel prepareRelativeAngle(const Impl& m, const ChannelSpec& ch) {
+    const MobilizedBody& b = m.mob(ch.body);
+    const MobilizedBody& r = m.mob(ch.relative_to);
+    return {[&b, &r](const State& s) { return angleZ(~r.getBodyRotation(s) * b.getBodyRotation(s)); }};
+}
+
+PreparedChannel prepareBodyAngle(const Impl& m, const ChannelSpec& ch) {
+    const MobilizedBody& b = m.mob(ch.body);
+    return {[&b](const State& s) { return angleZ(b.getBodyRotation(s)); }};
+}
+
+// The joint's free coordinate (rotation or translation) from its q slot,
+// or its initial value when locked.
+PreparedChannel prepareJointCoordinate(const Impl& m, const ChannelSpec& ch, bool rot) {
+    const auto it = m.coords.find(ch.joint + (rot ? ".rotation" : ".translation"));
+    const BodySpec* b = m.spec.bodyByJoint(ch.joint);
+    if (!b) throw std::invalid_argument("channel '" + ch.name + "': no joint '" + ch.joint + "'");
+    if (it != m.coords.end()) {
+        const int qx = m.matter.getMobilizedBody(it->second.mbx).getFirstQIndex(m.system.getDefaultState()) + it->second.index;
+        return {[qx](const State& s) { return s.getQ()[qx]; }};
     }
-    return p;
+    const double value = m.param(b->name + (rot ? ".q0" : ".x0"), 0);  // held at its initial value
+    return {[value](const State&) { return value; }};
+}
+PreparedChannel prepareJointAngle(const Impl& m, const ChannelSpec& ch) { return prepareJointCoordinate(m, ch, true); }
+PreparedChannel prepareJointSlide(const Impl& m, const ChannelSpec& ch) { return prepareJointCoordinate(m, ch, false); }
+
+// The laws' resistive moment (force) on the free coordinate; 0 when the
+// coordinate is locked (a constraint, not a law, holds it).
+PreparedChannel prepareJointLaw(const Impl& m, const ChannelSpec& ch, bool rot) {
+    std::vector<const Impl::LawEntry*> laws;
+    for (const auto& e : m.laws)
+        if (e.joint == ch.joint && e.rotational == rot) laws.push_back(&e);
+    return {[&m, laws](const State& s) {
+        double v = 0;
+        for (const Impl::LawEntry* e : laws) v += m.calcLawTau(s, *e);
+        return v;
+    }};
+}
+PreparedChannel prepareJointMoment(const Impl& m, const ChannelSpec& ch) { return prepareJointLaw(m, ch, true); }
+PreparedChannel prepareJointForce(const Impl& m, const ChannelSpec& ch) { return prepareJointLaw(m, ch, false); }
+
+// About z, minus relative_to's if given.
+template <bool Acceleration>
+PreparedChannel prepareAngularZ(const Impl& m, const ChannelSpec& ch) {
+    auto w = [](const MobilizedBody& b, const State& s) {
+        return Acceleration ? b.getBodyAngularAcceleration(s)[2] : b.getBodyAngularVelocity(s)[2];
+    };
+    const MobilizedBody& b = m.mob(ch.body);
+    if (ch.relative_to.empty()) return {[&b, w](const State& s) { return w(b, s); }};
+    const MobilizedBody& r = m.mob(ch.relative_to);
+    return {[&b, &r, w](const State& s) {
+        double v = w(b, s);
+        v -= w(r, s);
+        return v;
+    }};
+}
+PreparedChannel prepareAngularVelocity(const Impl& m, const ChannelSpec& ch) { return prepareAngularZ<false>(m, ch); }
+PreparedChannel prepareAngularAcceleration(const Impl& m, const ChannelSpec& ch) { return prepareAngularZ<true>(m, ch); }
+
+PreparedChannel preparePointAcceleration(const Impl& m, const ChannelSpec& ch) {
+    const std::string& comp = ch.component;
+    const bool accelerometer = ch.measure == "accelerometer";
+    const MobilizedBody& b = m.mob(ch.body);
+    const Vec3 station = m.station(ch.body, ch.point);
+    const MobilizedBody* r = ch.relative_to.empty() ? nullptr : &m.mob(ch.relative_to);
+    int component = 0;  // 0..2 x, y, z; 3 resultant
+    if (comp == "x") component = 0;
+    else if (comp == "y") component = 1;
+    else if (comp == "z") component = 2;
+    else if (comp == "resultant") component = 3;
+    else throw std::invalid_argument("channel '" + ch.name + "': component '" + comp + "'; expected x, y, z or resultant");
+    return {[&m, &b, r, station, accelerometer, component](const State& s) {
+        Vec3 a = b.findStationAccelerationInGround(s, station);
+        if (accelerometer) a -= m.gravity;  // a sensor reads a - g
+        if (r) a = ~r->getBodyRotation(s) * a;
+        return component == 3 ? a.norm() : a[component];
+    }};
+}
+
+PreparedChannel prepareChordal(const Impl& m, const ChannelSpec& ch) {
+    const MobilizedBody& b = m.mob(ch.body);
+    const Vec3 station = m.station(ch.body, ch.point);
+    const MobilizedBody& r = m.mob(ch.relative_to);
+    const std::string key = ch.body + "." + (ch.point.empty() ? "com" : ch.point) + "|" + ch.relative_to;
+    return {[&m, &b, &r, station, key](const State& s) {
+        const Vec3 p_G = b.findStationLocationInGround(s, station);
+        const Vec3 p_R = r.findStationAtGroundPoint(s, p_G);
+        const auto it = m.initialInRef.find(key);
+        if (it == m.initialInRef.end()) throw std::logic_error("chordal displacement: initial positions not recorded");
+        return (p_R - it->second).norm();
+    }};
+}
+
+PreparedChannel prepareInputAcceleration(const Impl& m, const ChannelSpec&) {
+    return {[&m](const State& s) { return m.drive.calcInput(s.getTime()); }};
+}
+PreparedChannel prepareInputVelocity(const Impl& m, const ChannelSpec&) {
+    return {[&m](const State& s) { return m.drive.calcInputVelocity(s.getTime()); }};
+}
+
+// A quantity of seed 002's 3-D parts: SpatialParts' function F, read when
+// the channel is (the channel copied: prepareChannels' specs may move).
+template <double (spatial::SpatialParts::*F)(const State&, const ChannelSpec&) const>
+PreparedChannel spatialQuantity(const Impl& m, const ChannelSpec& ch) {
+    return {[&m, ch](const State& s) { return (m.spatial.get()->*F)(s, ch); }};
+}
+
+using PrepareFn = PreparedChannel (*)(const Impl&, const ChannelSpec&);
+
+// The table's functions, in the order of its entries (getChannelQuantityTable()).
+#define NECKVAL_CHANNEL_QUANTITY(function, ...) function,
+const PrepareFn kPrepare[] = {
+#include "model/channel_quantity_entries.h"
+};
+#undef NECKVAL_CHANNEL_QUANTITY
+
+}  // namespace
+
+PreparedChannel SimbodyModel::Impl::prepare(const ChannelSpec& ch) const {
+    const ChannelQuantityInfo* info = findChannelQuantity(ch.quantity);
+    if (!info) throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + ch.quantity + "'");
+    return kPrepare[info - getChannelQuantityTable().data()](*this, ch);
 }
 
 double SimbodyModel::Impl::calc(const State& s, const Prepared& p, const ChannelSpec& ch) const {
-    auto angleZ = [](const Rotation& R) { return std::atan2(R[1][0], R[0][0]); };
-    auto body = [&](MobilizedBodyIndex i) -> const MobilizedBody& { return matter.getMobilizedBody(i); };
-    double v = 0;
-    switch (p.kind) {
-        case Prepared::Spatial: return ch.sign * spatial->calcChannel(s, ch);
-        case Prepared::RelativeAngle: v = angleZ(~body(p.ref).getBodyRotation(s) * body(p.body).getBodyRotation(s)); break;
-        case Prepared::BodyAngle: v = angleZ(body(p.body).getBodyRotation(s)); break;
-        case Prepared::JointCoordinate: v = s.getQ()[p.qx]; break;
-        case Prepared::LockedCoordinate: v = p.value; break;
-        case Prepared::JointLaw:
-            for (const LawEntry* e : p.laws) v += calcLawTau(s, *e);
-            break;
-        case Prepared::AngularVelocity:
-            v = body(p.body).getBodyAngularVelocity(s)[2];
-            if (p.ref.isValid()) v -= body(p.ref).getBodyAngularVelocity(s)[2];
-            break;
-        case Prepared::AngularAcceleration:
-            v = body(p.body).getBodyAngularAcceleration(s)[2];
-            if (p.ref.isValid()) v -= body(p.ref).getBodyAngularAcceleration(s)[2];
-            break;
-        case Prepared::PointAcceleration: {
-            Vec3 a = body(p.body).findStationAccelerationInGround(s, p.station);
-            if (p.accelerometer) a -= gravity;  // a sensor reads a - g
-            if (p.ref.isValid()) a = ~body(p.ref).getBodyRotation(s) * a;
-            v = p.component == 3 ? a.norm() : a[p.component];
-            break;
-        }
-        case Prepared::Chordal: {
-            const Vec3 p_G = body(p.body).findStationLocationInGround(s, p.station);
-            const Vec3 p_R = body(p.ref).findStationAtGroundPoint(s, p_G);
-            const auto it = initialInRef.find(p.key);
-            if (it == initialInRef.end()) throw std::logic_error("chordal displacement: initial positions not recorded");
-            v = (p_R - it->second).norm();
-            break;
-        }
-        case Prepared::InputAcceleration: v = drive.calcInput(s.getTime()); break;
-        case Prepared::InputVelocity: v = drive.calcInputVelocity(s.getTime()); break;
-    }
-    return ch.sign * v;
+    return ch.sign * p.read(s);
 }
 
 double SimbodyModel::calcChannel(const State& s, const ChannelSpec& ch) const {

@@ -6,6 +6,7 @@
 #pragma once
 #include <Simbody.h>
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -58,31 +59,12 @@ struct LawEntry {
 
 class JointLawForce;  // builder.cpp: the laws as one Force::Custom
 
-// A channel with its names looked up: what to read, from which bodies,
-// stations, state slots and laws.
+// A channel with its names looked up: what its quantity's function
+// (model/channel_quantity_entries.h) made of the channel's bodies,
+// stations, state slots and laws, read from a state (before the channel's
+// sign).
 struct PreparedChannel {
-    enum Kind {
-        Spatial,
-        RelativeAngle,
-        BodyAngle,
-        JointCoordinate,
-        LockedCoordinate,
-        JointLaw,
-        AngularVelocity,
-        AngularAcceleration,
-        PointAcceleration,
-        Chordal,
-        InputAcceleration,
-        InputVelocity
-    } kind = Spatial;
-    SimTK::MobilizedBodyIndex body, ref;  // ref: relative_to (invalid: none)
-    SimTK::Vec3 station{0};
-    int qx = -1;                        // JointCoordinate: the q slot
-    double value = 0;                   // LockedCoordinate: the held value
-    std::vector<const LawEntry*> laws;  // JointLaw: the laws on the coordinate
-    int component = 0;                  // PointAcceleration: 0..2 x, y, z; 3 resultant
-    bool accelerometer = false;
-    std::string key;  // Chordal: the initial position's key
+    std::function<double(const SimTK::State&)> read;
 };
 
 }  // namespace builder_detail

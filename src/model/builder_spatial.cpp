@@ -337,7 +337,8 @@ double SpatialParts::calcDissipationPower(const State& s) const {
     return p;
 }
 
-// Quantities (component picks the axis; ground = laboratory axes):
+// Quantities (component picks the axis; ground = laboratory axes), one
+// function each, named by their entries in model/channel_quantity_entries.h:
 //  angular_velocity_3d / angular_acceleration_3d: of `body` in ground axes,
 //    minus relative_to's if given; component x, y or z.
 //  displacement_lab: `point` of `body` (com by default) relative to the
@@ -356,81 +357,115 @@ double SpatialParts::calcDissipationPower(const State& s) const {
 //    component: how far the neck line leads the head (seed 002's head lag).
 //  element6_force / element6_moment: the resistive load A(Kq + Dqdot) of
 //    `joint`'s element, components x, y, z of its rest frame.
-double SpatialParts::calcChannel(const State& s, const ChannelSpec& ch) const {
-    const Data& d = *d_;
-    const std::string& q = ch.quantity;
+//  section_force / section_moment / mobilizer_reaction_force / _moment:
+//    calcLoad below.
+namespace {
+
+// The component of v the channel names; `resultant` only where allowed.
+double pick(const Vec3& v, const ChannelSpec& ch, bool resultant) {
     const std::string& c = ch.component;
-    auto pick = [&](const Vec3& v) {
-        if (c == "x") return v[0];
-        if (c == "y") return v[1];
-        if (c == "z") return v[2];
-        if (c == "resultant" && q == "displacement_lab") return v.norm();
-        throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + q +
-                                    "; expected x, y or z" + (q == "displacement_lab" ? " or resultant" : ""));
-    };
-    auto ref = [&] { return ch.relative_to.empty() ? std::string("ground") : ch.relative_to; };
-    auto lineAngle = [&] {
-        const std::string pt = ch.point.empty() ? "com" : ch.point;
-        const Vec3 v = d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt)) -
-                       d.mob(ref()).getBodyOriginLocation(s);
-        const Vec3& v0 = d.initialPos.at(ch.body + "." + pt + "|" + ref());
-        if (c == "y") return std::atan2(v[0], v[2]) - std::atan2(v0[0], v0[2]);
-        if (c == "x") return std::atan2(-v[1], v[2]) - std::atan2(-v0[1], v0[2]);
-        throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + q + "; expected y or x");
-    };
-    auto bryant = [&](const std::string& r) {
-        const Rotation R = ~d.mob(r).getBodyRotation(s) * d.mob(ch.body).getBodyRotation(s);
-        const Rotation Rinc = R * ~d.initialRot.at(ch.body + "|" + r);
-        double M[3][3];
-        for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j) M[i][j] = Rinc[i][j];
-        double a, b, cc;
-        if (c == "x") {
-            calcBryantXZY(M, a, b, cc);
-            return a;
-        }
-        calcBryantYZX(M, a, b, cc);
-        if (c == "y") return a;
-        if (c == "z") return b;
-        throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + q + "; expected y, z or x");
-    };
-    if (q == "angular_velocity_3d" || q == "angular_acceleration_3d") {
-        const bool acc = q == "angular_acceleration_3d";
-        Vec3 w = acc ? d.mob(ch.body).getBodyAngularAcceleration(s) : d.mob(ch.body).getBodyAngularVelocity(s);
-        if (!ch.relative_to.empty())
-            w -= acc ? d.mob(ch.relative_to).getBodyAngularAcceleration(s) : d.mob(ch.relative_to).getBodyAngularVelocity(s);
-        return pick(w);
-    }
-    if (q == "displacement_lab") {
-        const std::string pt = ch.point.empty() ? "com" : ch.point;
-        const Vec3 v = d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt)) -
-                       d.mob(ref()).getBodyOriginLocation(s);
-        return pick(v - d.initialPos.at(ch.body + "." + pt + "|" + ref()));
-    }
-    if (q == "rotation_bryant") return bryant(ref());
-    if (q == "line_angle") return lineAngle();
-    // The line's angle is in ground axes, so the head's rotation is too (the
-    // same as relative to a base that does not rotate).
-    if (q == "line_lead_angle") return lineAngle() - bryant("ground");
-    if (q == "element6_force" || q == "element6_moment") {
-        const Vec6d f = calcElementLoad(s, ch.joint);
-        const int off = q == "element6_force" ? 0 : 3;
-        if (c == "x") return f[off];
-        if (c == "y") return f[off + 1];
-        if (c == "z") return f[off + 2];
-        throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "'; expected x, y or z");
-    }
-    if (q.rfind("section_", 0) == 0 || q.rfind("mobilizer_reaction_", 0) == 0) return pick(calcLoad(s, ch));
-    throw std::invalid_argument("channel '" + ch.name + "': unknown quantity '" + q + "'");
+    if (c == "x") return v[0];
+    if (c == "y") return v[1];
+    if (c == "z") return v[2];
+    if (c == "resultant" && resultant) return v.norm();
+    throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + ch.quantity +
+                                "; expected x, y or z" + (resultant ? " or resultant" : ""));
 }
 
-// section_force / section_moment / mobilizer_reaction_* (model/section_loads.h):
-// the force or the moment, in relative_to's axes (ground by default).
-Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch) const {
+std::string refOf(const ChannelSpec& ch) { return ch.relative_to.empty() ? std::string("ground") : ch.relative_to; }
+
+Vec3 angular3d(const SpatialParts::Data& d, const State& s, const ChannelSpec& ch, bool acc) {
+    Vec3 w = acc ? d.mob(ch.body).getBodyAngularAcceleration(s) : d.mob(ch.body).getBodyAngularVelocity(s);
+    if (!ch.relative_to.empty())
+        w -= acc ? d.mob(ch.relative_to).getBodyAngularAcceleration(s) : d.mob(ch.relative_to).getBodyAngularVelocity(s);
+    return w;
+}
+
+double lineAngle(const SpatialParts::Data& d, const State& s, const ChannelSpec& ch) {
+    const std::string& c = ch.component;
+    const std::string pt = ch.point.empty() ? "com" : ch.point;
+    const Vec3 v = d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt)) -
+                   d.mob(refOf(ch)).getBodyOriginLocation(s);
+    const Vec3& v0 = d.initialPos.at(ch.body + "." + pt + "|" + refOf(ch));
+    if (c == "y") return std::atan2(v[0], v[2]) - std::atan2(v0[0], v0[2]);
+    if (c == "x") return std::atan2(-v[1], v[2]) - std::atan2(-v0[1], v0[2]);
+    throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + ch.quantity + "; expected y or x");
+}
+
+double bryant(const SpatialParts::Data& d, const State& s, const ChannelSpec& ch, const std::string& r) {
+    const std::string& c = ch.component;
+    const Rotation R = ~d.mob(r).getBodyRotation(s) * d.mob(ch.body).getBodyRotation(s);
+    const Rotation Rinc = R * ~d.initialRot.at(ch.body + "|" + r);
+    double M[3][3];
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) M[i][j] = Rinc[i][j];
+    double a, b, cc;
+    if (c == "x") {
+        calcBryantXZY(M, a, b, cc);
+        return a;
+    }
+    calcBryantYZX(M, a, b, cc);
+    if (c == "y") return a;
+    if (c == "z") return b;
+    throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "' for " + ch.quantity + "; expected y, z or x");
+}
+
+// `off` 0: the force, 3: the moment.
+double element6(const SpatialParts& parts, const State& s, const ChannelSpec& ch, int off) {
+    const Vec6d f = parts.calcElementLoad(s, ch.joint);
+    const std::string& c = ch.component;
+    if (c == "x") return f[off];
+    if (c == "y") return f[off + 1];
+    if (c == "z") return f[off + 2];
+    throw std::invalid_argument("channel '" + ch.name + "': component '" + c + "'; expected x, y or z");
+}
+
+}  // namespace
+
+double SpatialParts::calcAngularVelocity3d(const State& s, const ChannelSpec& ch) const {
+    return pick(angular3d(*d_, s, ch, false), ch, false);
+}
+double SpatialParts::calcAngularAcceleration3d(const State& s, const ChannelSpec& ch) const {
+    return pick(angular3d(*d_, s, ch, true), ch, false);
+}
+double SpatialParts::calcDisplacementLab(const State& s, const ChannelSpec& ch) const {
     const Data& d = *d_;
-    const bool force = ch.quantity.find("force") != std::string::npos;
+    const std::string pt = ch.point.empty() ? "com" : ch.point;
+    const Vec3 v = d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt)) -
+                   d.mob(refOf(ch)).getBodyOriginLocation(s);
+    return pick(v - d.initialPos.at(ch.body + "." + pt + "|" + refOf(ch)), ch, true);
+}
+double SpatialParts::calcRotationBryant(const State& s, const ChannelSpec& ch) const {
+    return bryant(*d_, s, ch, refOf(ch));
+}
+double SpatialParts::calcLineAngle(const State& s, const ChannelSpec& ch) const { return lineAngle(*d_, s, ch); }
+// The line's angle is in ground axes, so the head's rotation is too (the
+// same as relative to a base that does not rotate).
+double SpatialParts::calcLineLeadAngle(const State& s, const ChannelSpec& ch) const {
+    return lineAngle(*d_, s, ch) - bryant(*d_, s, ch, "ground");
+}
+double SpatialParts::calcElement6Force(const State& s, const ChannelSpec& ch) const { return element6(*this, s, ch, 0); }
+double SpatialParts::calcElement6Moment(const State& s, const ChannelSpec& ch) const { return element6(*this, s, ch, 3); }
+double SpatialParts::calcSectionForce(const State& s, const ChannelSpec& ch) const {
+    return pick(calcLoad(s, ch, false, true), ch, false);
+}
+double SpatialParts::calcSectionMoment(const State& s, const ChannelSpec& ch) const {
+    return pick(calcLoad(s, ch, false, false), ch, false);
+}
+double SpatialParts::calcMobilizerReactionForce(const State& s, const ChannelSpec& ch) const {
+    return pick(calcLoad(s, ch, true, true), ch, false);
+}
+double SpatialParts::calcMobilizerReactionMoment(const State& s, const ChannelSpec& ch) const {
+    return pick(calcLoad(s, ch, true, false), ch, false);
+}
+
+// The section load below `body` (model/section_loads.h), or Simbody's
+// reaction across `joint`'s mobilizer: the force or the moment, in
+// relative_to's axes (ground by default).
+Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch, bool mobilizer, bool force) const {
+    const Data& d = *d_;
     SpatialVec load;
-    if (ch.quantity.rfind("mobilizer_reaction_", 0) == 0) {
+    if (mobilizer) {
         load = calcMobilizerReaction(*d.matter, s, d.bodyIx.at(d.spec.bodyByJoint(ch.joint)->name));
     } else {
         const Vec3 g = vec3(d.spec.params.at("gravity"));

@@ -67,10 +67,25 @@ public:
     // in `s` (realized to Position): the equilibrium start.
     void recordPoses(const SimTK::State& s);
 
-    // The channel quantities marked spatial in the channel-quantity table
-    // (model/channel_quantities.h; how each is computed: builder_spatial.cpp).
-    double calcChannel(const SimTK::State& s, const ChannelSpec& ch) const;
-    SimTK::Vec3 calcLoad(const SimTK::State& s, const ChannelSpec& ch) const;  // the load quantities' vector
+    // The 3-D channel quantities, one function each, named by their entries
+    // in the channel-quantity table (model/channel_quantity_entries.h; how
+    // each is computed: builder_spatial.cpp).
+    double calcAngularVelocity3d(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcAngularAcceleration3d(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcDisplacementLab(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcRotationBryant(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcLineAngle(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcLineLeadAngle(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcElement6Force(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcElement6Moment(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcSectionForce(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcSectionMoment(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcMobilizerReactionForce(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcMobilizerReactionMoment(const SimTK::State& s, const ChannelSpec& ch) const;
+    // The load quantities' vector: the section load below ch.body
+    // (mobilizer false) or the reaction across ch.joint's mobilizer; its
+    // force or its moment.
+    SimTK::Vec3 calcLoad(const SimTK::State& s, const ChannelSpec& ch, bool mobilizer, bool force) const;
 
     Vec6d calcElementDeformation(const SimTK::State& s, const std::string& joint) const;
     Vec6d calcElementLoad(const SimTK::State& s, const std::string& joint) const;    // resistive, A(Kq + Dqdot)

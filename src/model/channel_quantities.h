@@ -1,11 +1,13 @@
 // The channel-quantity table: one entry per quantity a [[channel]] may ask
-// for, with its SI unit, the Simbody stage it needs, the fields it reads
-// (body, relative_to, point, joint, component, measure) and what it means.
-// The loader validates channels against it, the builder takes each
-// quantity's stage from it and docs/case-format.md's table is generated
-// from it (tests/model/test_channel_table checks the docs and that the
-// builder computes every quantity). Adding a quantity: one entry here, its
-// computation in model/builder_channels.cpp (or builder_spatial.cpp) and a test.
+// for (model/channel_quantity_entries.h), with the function that computes
+// it, its SI unit, the Simbody stage it needs, the fields it reads (body,
+// relative_to, point, joint, component, measure) and what it means. The
+// loader validates channels against it, the builder takes each quantity's
+// stage and function from it (model/builder_channels.cpp) and
+// docs/case-format.md's table is generated from it
+// (tests/model/test_channel_table checks the docs). Adding a quantity: one
+// entry there, its function (model/builder_channels.cpp, or a
+// spatial::SpatialParts function in builder_spatial.cpp) and a test.
 #pragma once
 #include <string>
 #include <vector>
@@ -26,7 +28,6 @@ struct ChannelQuantityInfo {
     std::vector<std::string> components;  // allowed values of `component`; empty: no component
     std::vector<std::string> measures;    // allowed values of `measure`; empty: no measure
     std::string fields_note;              // what the fields mean, for the docs
-    bool spatial = false;                 // computed by spatial::SpatialParts (seed 002's 3-D parts)
 };
 
 const std::vector<ChannelQuantityInfo>& getChannelQuantityTable();

@@ -23,7 +23,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace neckval {
 namespace {
@@ -54,19 +56,24 @@ gravity = )" +
            "p_child = " + q("[0, 0, 0]", "m") + (head_pin ? "q0 = " + q("0", "rad") : std::string());
 }
 
+ChannelSpec channel(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
+                    const std::string& measure = "total") {
+    ChannelSpec ch;
+    ch.name = quantity + "_" + c;
+    ch.quantity = quantity;
+    ch.body = body;
+    ch.joint = joint;
+    ch.component = c;
+    ch.measure = quantity.rfind("section_", 0) == 0 ? measure : "";
+    return ch;
+}
+
 struct Loads {
     std::unique_ptr<SimbodyModel> m;
     SimTK::State s;
     double get(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
                const std::string& measure = "total") const {
-        ChannelSpec ch;
-        ch.name = quantity + "_" + c;
-        ch.quantity = quantity;
-        ch.body = body;
-        ch.joint = joint;
-        ch.component = c;
-        ch.measure = quantity.rfind("section_", 0) == 0 ? measure : "";
-        return m->calcChannel(s, ch);
+        return m->calcChannel(s, channel(quantity, body, joint, c, measure));
     }
 };
 
@@ -127,6 +134,30 @@ TEST(SectionLoads, HeadReleasedOnAFreePinIsNewtonsSecondLaw) {
     EXPECT_NEAR(l.get("mobilizer_reaction_moment", "", "H", "z"), 0.0, kTol);
     // The whole section above the sled: the neck's weight plus the head's pin load.
     EXPECT_NEAR(l.get("section_force", "neck", "", "y"), kMn * kG + fy, kTol);
+}
+
+// The builder calls each quantity's function from the channel-quantity
+// table: channels prepared once (their specs gone when read, as a run's are
+// copied) read exactly what calcChannel computes on the spot (the same
+// function on the same state, so equal to the last bit), and a quantity the
+// table lacks is refused with the message the builder has always given.
+TEST(SectionLoads, PreparedChannelsReadWhatCalcChannelDoes) {
+    const Loads l = makeLoads(true, 0.0);
+    {
+        const std::vector<ChannelSpec> chs = {channel("section_force", "head", "", "y"),
+                                              channel("mobilizer_reaction_force", "", "H", "y"),
+                                              channel("section_moment", "neck", "", "z", "zeroed")};
+        l.m->prepareChannels(chs);
+    }
+    EXPECT_EQ(l.m->calcPreparedChannel(l.s, 0), l.get("section_force", "head", "", "y"));
+    EXPECT_EQ(l.m->calcPreparedChannel(l.s, 1), l.get("mobilizer_reaction_force", "", "H", "y"));
+    EXPECT_EQ(l.m->calcPreparedChannel(l.s, 2), l.get("section_moment", "neck", "", "z", "zeroed"));
+    try {
+        l.get("section_torque", "neck", "", "z");
+        ADD_FAILURE() << "an unknown quantity was computed";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_STREQ(e.what(), "channel 'section_torque_z': unknown quantity 'section_torque'");
+    }
 }
 
 }  // namespace
