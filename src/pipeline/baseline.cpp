@@ -162,6 +162,30 @@ std::string seriesHeader(const CaseResult& run) {
         run.spec.id, run.spec.id, stride, run.spec.sim.output_dt * 1e3, stride * run.spec.sim.output_dt * 1e3);
 }
 
+// The injury outputs a variant's result.json holds (pipeline/injury_outputs),
+// flattened: HIC15, HIC36, the peak head acceleration, Nij's maximum and each
+// upper-neck peak, by key, with their units. Absent ones are left out.
+struct InjuryValue {
+    std::string key, unit;
+    double value;
+};
+std::vector<InjuryValue> injuryValues(const json& variant) {
+    std::vector<InjuryValue> out;
+    if (!variant.contains("injury") || !variant.at("injury").is_object()) return out;
+    const json& in = variant.at("injury");
+    for (const char* h : {"hic15", "hic36"})
+        if (in.contains(h) && in.at(h).is_object()) out.push_back({h, "1", getNum(in.at(h).at("value"))});
+    if (in.contains("head_accel_peak") && in.at("head_accel_peak").is_object())
+        out.push_back({"head_accel_peak", "g", getNum(in.at("head_accel_peak").at("value_g"))});
+    if (in.contains("nij") && in.at("nij").is_object() && in.at("nij").contains("max"))
+        out.push_back({"nij_max", "1", getNum(in.at("nij").at("max"))});
+    if (in.contains("upper_neck") && in.at("upper_neck").is_object())
+        for (auto p = in.at("upper_neck").begin(); p != in.at("upper_neck").end(); ++p)
+            if (p.value().is_object() && p.value().contains("value"))
+                out.push_back({"upper_neck_" + p.key(), p.value().value("unit", ""), getNum(p.value().at("value"))});
+    return out;
+}
+
 // The dimensionless scores stored per compared channel, by name.
 std::vector<std::pair<std::string, double>> scoreParts(const json& s) {
     const json& iso = s.at("iso18571");
@@ -370,6 +394,32 @@ Baseline makeBaseline(const BaselineRun& run, const BaselineRun& tight, const js
         }
     }
     tol["requirements"] = rt;
+
+    // Injury outputs: per key, the largest change between the runs (HIC
+    // grows as the acceleration to the 2.5th power, so it moves more than
+    // its channel, and is held to its own measured change).
+    json it = json::object();
+    for (const auto& v : run.result.at("variants")) {
+        const std::string name = v.at("name");
+        const auto tightVals = tightVars.count(name) ? injuryValues(*tightVars[name]) : std::vector<InjuryValue>{};
+        for (const auto& iv : injuryValues(v)) {
+            double d = 0;
+            for (const auto& tv : tightVals)
+                if (tv.key == iv.key) d = diffOf(iv.value, tv.value);
+            const double measured = std::max(d, it.contains(iv.key) ? getNum(it[iv.key].at("measured_difference")) : 0.0);
+            const double mag = std::isfinite(iv.value) ? std::abs(iv.value) : 0;
+            const double value = roundUp2(std::max({kErrorFactor * measured, std::max(kChannelFloor * mag, 1e-9),
+                                                    it.contains(iv.key) ? getNum(it[iv.key].at("abs")) : 0.0}));
+            it[iv.key] = {{"abs", value},
+                          {"unit", iv.unit},
+                          {"measured_difference", measured},
+                          {"reason", fmt::format("the larger of {:g} x the largest change between accuracy {:g} and "
+                                                 "{:g} over the variants ({:.3g} {}) and {:g} of the value",
+                                                 kErrorFactor, cs.sim.accuracy, kBaselineTightAccuracy, measured,
+                                                 iv.unit, kChannelFloor)}};
+        }
+    }
+    if (!it.empty()) tol["injury"] = it;
     b["tolerances"] = tol;
 
     json vars = json::object();
@@ -389,6 +439,12 @@ Baseline makeBaseline(const BaselineRun& run, const BaselineRun& tight, const js
         for (const auto& r : v.at("requirements"))
             rq[r.at("id").get<std::string>()] = {{"pass", r.at("pass")}, {"value", r.at("value")}, {"unit", r.at("unit")}, {"channel", r.at("channel")}};
         jv["requirements"] = rq;
+        const auto inj = injuryValues(v);
+        if (!inj.empty()) {
+            json ji = json::object();
+            for (const auto& iv : inj) ji[iv.key] = std::isfinite(iv.value) ? json(iv.value) : json(nullptr);
+            jv["injury"] = ji;
+        }
         vars[v.at("name").get<std::string>()] = jv;
     }
     b["variants"] = vars;
@@ -549,6 +605,26 @@ BaselineCheck checkBaseline(const BaselineRun& run, const json& expected, const 
             const std::string unit = r.value().at("unit");
             check(near(a, b, t), fmt::format("{} requirement {} value {:.6g} {} (baseline {:.6g}, tol {:.3g})", name,
                                              r.key(), a, unit, b, t));
+        }
+        if (e.contains("injury")) {
+            const json injTol = tol.contains("injury") ? tol["injury"] : json::object();
+            const auto gotInj = injuryValues(g);
+            for (auto i = e.at("injury").begin(); i != e.at("injury").end(); ++i) {
+                const InjuryValue* gi = nullptr;
+                for (const auto& x : gotInj)
+                    if (x.key == i.key()) gi = &x;
+                if (!gi) {
+                    check(false, name + " injury " + i.key() + ": not computed in this run");
+                    continue;
+                }
+                if (!injTol.contains(i.key())) {
+                    check(false, name + " injury " + i.key() + ": no tolerance in expected.json");
+                    continue;
+                }
+                const double b = getNum(i.value()), t = getNum(injTol[i.key()].at("abs"));
+                check(near(gi->value, b, t), fmt::format("{} injury {} {:.6g} {} (baseline {:.6g}, tol {:.3g})", name,
+                                                         i.key(), gi->value, gi->unit, b, t));
+            }
         }
     }
     for (const auto& [name, v] : got)

@@ -12,7 +12,8 @@
 // read back through the files `neckval baseline --write` writes: the
 // unchanged run passes; a changed requirement value (verdict unchanged), a
 // changed curve between the peaks (extrema unchanged) and a changed score
-// (the reference moved, the simulation not) each fail, on the quantity
+// (the reference moved, the simulation not) each fail (and, hand-made, a
+// changed injury output), on the quantity
 // planted and nothing else. Through the CLI: a planted curve change exits
 // non-zero and leaves the new series and the plots in --out.
 #include <gtest/gtest.h>
@@ -88,6 +89,23 @@ TEST(BaselineCheck, PhaseScoreMayFlipOneSampleOfShiftNotTwo) {
     const HandMade e(run(70.0, 0.3, 0.95));
     EXPECT_TRUE(e.passes(run(70.0, 0.3, 0.95 - step)));
     EXPECT_FALSE(e.passes(run(70.0, 0.3, 0.95 - 2 * step)));
+}
+
+// Injury outputs are held as requirement values are: a changed HIC15 or
+// Nij fails, the unchanged ones pass, and an output the baseline holds but
+// the run no longer computes fails.
+TEST(BaselineCheck, ChangedInjuryOutputFails) {
+    auto withInjury = [](double hic15, double nij) {
+        json r = run(70.0, 0.3, 0.95);
+        r["variants"][0]["injury"] = {{"hic15", {{"value", hic15}}}, {"nij", {{"max", nij}, {"mode", "NTE"}}}, {"upper_neck", {{"tension", {{"value", 1279.0}, {"unit", "N"}}}}}};
+        return r;
+    };
+    const HandMade e(withInjury(72.2, 0.289));
+    EXPECT_TRUE(e.passes(withInjury(72.2, 0.289)));
+    EXPECT_FALSE(e.passes(withInjury(72.3, 0.289)));  // HIC15 up by 0.1: the tolerance is 1e-6 of the value here (runs identical)
+    EXPECT_FALSE(e.passes(withInjury(72.2, 0.290)));
+    EXPECT_FALSE(e.passes(run(70.0, 0.3, 0.95)));  // no injury outputs at all
+    EXPECT_EQ(e.expected["variants"]["v"]["injury"]["upper_neck_tension"].get<double>(), 1279.0);
 }
 
 namespace {
