@@ -263,3 +263,11 @@ TEST_F(CaseErrors, SelfVariantThatIsNoVariant) {
     const auto m = loadError();
     EXPECT_HAS(m, at(casePath_, line) + "reference.self_variant: 'sim9' is not a variant of this case");
 }
+
+// The diagnosis' floor on what a named effect adds is a fraction of RMS.
+TEST_F(CaseErrors, DiagnosisMinChangeOutOfRange) {
+    append("\n[diagnosis]\nmin_change = 1.5\n");
+    const auto m = loadError();
+    EXPECT_HAS(m, "diagnosis.min_change: expected a fraction of the channel RMS in [0, 1)");
+    EXPECT_HAS(m, casePath_);
+}
