@@ -96,18 +96,6 @@ void intervalSamples(const CaseSpec& cs, const Series& s, const std::string& cha
         if (insideInterval(cs, s.t[k])) t.push_back(s.t[k]), v.push_back(y[k]);
 }
 
-// The integral of the linear interpolant of (t, y) over [a, b], a <= b
-// inside t's range.
-double integralLinear(const std::vector<double>& t, const std::vector<double>& y, double a, double b) {
-    double sum = 0;
-    for (size_t k = 1; k < t.size(); ++k) {
-        const double lo = std::max(a, t[k - 1]), hi = std::min(b, t[k]);
-        if (hi <= lo) continue;
-        sum += 0.5 * (interpLinearAt(t, y, lo) + interpLinearAt(t, y, hi)) * (hi - lo);
-    }
-    return sum;
-}
-
 // A deceleration pulse's times (49 CFR 572.7(c)(3)(ii)), s; NaN where the
 // curve has no such crossing. mean: the mean over t2..t3 (SI).
 struct PulseTimes {
@@ -170,7 +158,10 @@ PulseTimes pulseTimes(const RequirementSpec& r, std::vector<double> t, std::vect
                 p.t4 = at(k, lo);
                 break;
             }
-    if (p.t3 > p.t2) p.mean = integralLinear(t, y, p.t2, p.t3) / (p.t3 - p.t2);
+    if (p.t3 > p.t2) {
+        const LinearSignal sig(t, y);
+        p.mean = (sig.integralTo(p.t3) - sig.integralTo(p.t2)) / (p.t3 - p.t2);
+    }
     return p;
 }
 

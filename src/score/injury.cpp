@@ -5,43 +5,12 @@
 #include <stdexcept>
 #include <utility>
 
+#include "signal/resample.h"
 #include "signal/series_check.h"
 
 namespace neckval {
 
 namespace {
-
-// The signal as the piecewise-linear function through its samples, with
-// its exact running integral.
-class LinearSignal {
-public:
-    LinearSignal(const std::vector<double>& t, const std::vector<double>& a) : t_(t), a_(a) {
-        cumulative_.assign(t.size(), 0.0);
-        for (std::size_t i = 1; i < t.size(); ++i)
-            cumulative_[i] = cumulative_[i - 1] + 0.5 * (t[i] - t[i - 1]) * (a[i] + a[i - 1]);
-    }
-    double valueAt(double tau) const {
-        const std::size_t k = segment(tau);
-        return a_[k] + slope(k) * (tau - t_[k]);
-    }
-    double integralTo(double tau) const {
-        const std::size_t k = segment(tau);
-        const double h = tau - t_[k];
-        return cumulative_[k] + a_[k] * h + 0.5 * slope(k) * h * h;
-    }
-    double integralAtSample(std::size_t i) const { return cumulative_[i]; }
-
-private:
-    std::size_t segment(double tau) const {
-        const auto it = std::upper_bound(t_.begin(), t_.end(), tau);
-        const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - t_.begin(), 1) - 1);
-        return std::min(k, t_.size() - 2);
-    }
-    double slope(std::size_t k) const { return (a_[k + 1] - a_[k]) / (t_[k + 1] - t_[k]); }
-    const std::vector<double>& t_;
-    const std::vector<double>& a_;
-    std::vector<double> cumulative_;
-};
 
 double hicOfWindow(double integral, double width) {
     if (!(integral > 0) || !(width > 0)) return 0.0;

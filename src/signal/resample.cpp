@@ -78,4 +78,27 @@ SampledSeries resampleUniform(const std::vector<double>& t, const std::vector<do
     return out;
 }
 
+LinearSignal::LinearSignal(const std::vector<double>& t, const std::vector<double>& y) : t_(t), y_(y) {
+    cumulative_.assign(t.size(), 0.0);
+    for (std::size_t i = 1; i < t.size(); ++i)
+        cumulative_[i] = cumulative_[i - 1] + 0.5 * (t[i] - t[i - 1]) * (y[i] + y[i - 1]);
+}
+
+double LinearSignal::valueAt(double tau) const {
+    const std::size_t k = segment(tau);
+    return y_[k] + slope(k) * (tau - t_[k]);
+}
+
+double LinearSignal::integralTo(double tau) const {
+    const std::size_t k = segment(tau);
+    const double h = tau - t_[k];
+    return cumulative_[k] + y_[k] * h + 0.5 * slope(k) * h * h;
+}
+
+std::size_t LinearSignal::segment(double tau) const {
+    const auto it = std::upper_bound(t_.begin(), t_.end(), tau);
+    const auto k = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - t_.begin(), 1) - 1);
+    return std::min(k, t_.size() - 2);
+}
+
 }  // namespace neckval

@@ -4,6 +4,7 @@
 // inventing data at the ends would change the scores silently.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace neckval {
@@ -25,6 +26,24 @@ std::vector<double> interpLinear(const std::vector<double>& t, const std::vector
 // linear interpolation the project uses (time functions, the fit's shifted
 // channels, requirement values).
 double interpLinearAt(const std::vector<double>& t, const std::vector<double>& y, double tq);
+
+// (t, y) as the piecewise-linear function through its samples, with its
+// exact running integral (HIC's windows, a pulse's mean). Holds references:
+// t and y must outlive it; t strictly increasing, at least two samples.
+class LinearSignal {
+public:
+    LinearSignal(const std::vector<double>& t, const std::vector<double>& y);
+    double valueAt(double tau) const;
+    double integralTo(double tau) const;  // from t.front(); linear beyond the ends
+    double integralAtSample(std::size_t i) const { return cumulative_[i]; }
+
+private:
+    std::size_t segment(double tau) const;
+    double slope(std::size_t k) const { return (y_[k + 1] - y_[k]) / (t_[k + 1] - t_[k]); }
+    const std::vector<double>& t_;
+    const std::vector<double>& y_;
+    std::vector<double> cumulative_;
+};
 
 struct SampledSeries {
     std::vector<double> t, y;
