@@ -548,13 +548,13 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
         // with a negligible extra: its BIC weight counts for it.
         R.confidence = rec.weight;
         for (const auto* c : small) R.confidence += c->weight;
-        R.verdict_text = "recalibrate: the structure fits once the free parameters are refitted; no effect improves it by the threshold";
-        if (floored)
-            R.verdict_text = fmt::format(
-                "recalibrate: the structure fits once the free parameters are refitted; no effect both improves it by "
-                "the threshold and adds {:.0f} % of the channels' RMS to it ({} passes the threshold but adds "
-                "{:.1f} %: it may be fitting the record's offset or drift)",
-                100 * R.min_change, floored->id, 100 * floored->change_vs_recalibrate);
+        R.verdict_text = "recalibrate: the structure fits once the free parameters are refitted; no effect ";
+        R.verdict_text += floored ? fmt::format(
+                                        "both improves it by the threshold and adds {:.0f} % of the channels' RMS "
+                                        "to it ({} passes the threshold but adds {:.1f} %: it may be fitting the "
+                                        "record's offset or drift)",
+                                        100 * R.min_change, floored->id, 100 * floored->change_vs_recalibrate)
+                                  : std::string("improves it by the threshold");
         if (!R.mimicked.empty()) {
             R.verdict_text += ". The compared channels cannot tell a recalibration from";
             for (size_t i = 0; i < R.mimicked.size(); ++i) R.verdict_text += (i ? ", " : " ") + R.mimicked[i].id;
