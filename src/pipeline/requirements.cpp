@@ -211,7 +211,8 @@ Box pulseBox(const RequirementSpec& r, const Result& res, const CaseSpec& cs, co
     if (r.kind == "pulse_mean") a = p.t2, b = p.t3, y0 = res.lo, y1 = res.hi;
     if (!std::isfinite(a) || !std::isfinite(b)) return std::nullopt;
     return RequirementBox{a * 1e3, b * 1e3, y0, y1,
-                          fmt::format("{}: {:.3g}..{:.3g} {}", r.id, res.lo, res.hi, res.value_unit)};
+                          std::isfinite(res.lo) ? fmt::format("{}: {:.3g}..{:.3g} {}", r.id, res.lo, res.hi, res.value_unit)
+                                                : fmt::format("{}: <= {:.3g} {}", r.id, res.hi, res.value_unit)};
 }
 
 // 572.7(b)'s pendulum rule: the speed along the travel stays >= -value_tol

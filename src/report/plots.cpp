@@ -202,12 +202,22 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
         gp << "set label " << obj++ << " \"scored " << a << "-" << b << " ms\" at " << b
            << ", graph 0.04 right offset -0.5,0 font ',9' tc rgb '#616161' noenhanced front\n";
     }
-    for (const auto& o : overlays) {
+    // A label sits above its box's top-left corner; labels whose corners
+    // nearly coincide (boxes sharing a level and starting close in time, as
+    // the 572.7(c) pulse's rise, dwell and fall) go one line lower each.
+    double yMax = 0;
+    for (const auto& o : overlays) yMax = std::max({yMax, std::abs(o.y0), std::abs(o.y1)});
+    const double xSpan = t_s.empty() ? 0 : (t_s.back() - t_s.front()) * 1e3;
+    for (size_t i = 0; i < overlays.size(); ++i) {
+        const auto& o = overlays[i];
+        int below = 0;
+        for (size_t j = 0; j < i; ++j)
+            below += std::abs(overlays[j].y1 - o.y1) <= 0.03 * yMax && std::abs(overlays[j].x0 - o.x0) < 0.4 * xSpan;
         gp << "set object " << obj++ << " rect from " << o.x0 << "," << o.y0 << " to " << o.x1 << ","
            << o.y1 << " fc rgb '" << (o.pass ? "#2e7d32" : "#c62828")
            << "' fs transparent solid 0.18 border lc rgb '" << (o.pass ? "#2e7d32" : "#c62828") << "'\n";
         gp << "set label " << obj << " \"" << gnuplotEscape(o.label + (o.pass ? "  PASS" : "  FAIL"))
-           << "\" at " << o.x0 << "," << o.y1 << " left offset 0.3,0.6 font ',9' tc rgb '"
+           << "\" at " << o.x0 << "," << o.y1 << " left offset 0.3," << 0.6 - 1.1 * below << " font ',9' tc rgb '"
            << (o.pass ? "#1b5e20" : "#b71c1c") << "' noenhanced front\n";
     }
     std::ostringstream plot;
