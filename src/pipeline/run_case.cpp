@@ -68,6 +68,7 @@ VariantResult runVariant(const CaseSpec& cs, const BaseDrive& drive, const CsvTa
     try {
         const ModelSpec m = applySets(cs.modelFor(variant), sets);
         SimbodyModel model(m, drive);
+        if (const EquilibriumReport* eq = model.getEquilibriumReport()) vr.equilibrium = *eq;
         vr.series = simulate(model, cs.sim, cs.channels, &vr.stats);
         vr.ok = true;
     } catch (const SimulationError& e) {

@@ -4,10 +4,12 @@
 // reached only through model/ and sim/, metrics only through score/.
 #pragma once
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "io/csv.h"
+#include "model/equilibrium.h"
 #include "model/series.h"
 #include "model/spec.h"
 #include "pipeline/case_data.h"
@@ -60,10 +62,11 @@ struct VariantResult {
     // against that run: one slot per run (empty where the run has no
     // input or the variant is not in run_input_variants).
     std::vector<std::vector<RunChannelScore>> own_input_scores;
-    std::vector<std::string> own_input_failures;  // parallel; a failed simulation's message
-    std::string driven_by_run;                    // set on the progress report of a run-input simulation
-    std::vector<PeerComparison> peer_scores;      // beside other models' published scores (peer_scores.h)
-    InjuryOutputs injury;                         // the case's [injury] outputs (injury_outputs.h); informational
+    std::vector<std::string> own_input_failures;   // parallel; a failed simulation's message
+    std::string driven_by_run;                     // set on the progress report of a run-input simulation
+    std::vector<PeerComparison> peer_scores;       // beside other models' published scores (peer_scores.h)
+    InjuryOutputs injury;                          // the case's [injury] outputs (injury_outputs.h); informational
+    std::optional<EquilibriumReport> equilibrium;  // the start from the gravity equilibrium, if the variant asks for it
     int requirementsPassed() const;
 };
 

@@ -474,6 +474,7 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
     for (const auto& v : r.variants) {
         const std::string vn = safeName(v.variant);
         h << "<h2 id=\"" << esc(vn) << "\">" << esc(vn) << "</h2><p>" << esc(v.description) << "</p>\n";
+        if (v.equilibrium) h << "<p>Start: " << esc(v.equilibrium->describe()) << ".</p>\n";
         const Verdict d = calcVerdict(r, v);
         h << "<p class=\"" << esc(d.status) << "\"><b>" << esc(describeVerdictStatus(d.status)) << ":</b> "
           << esc(d.why) << "</p>\n";

@@ -150,6 +150,18 @@ json makeResultJson(const CaseResult& r) {
         if (!v.ok) jv["failure"] = v.failure;
         jv["steps"] = v.stats.steps;
         jv["evaluations"] = v.stats.evaluations;
+        if (const auto& eq = v.equilibrium)
+            jv["initial_state"] = {{"kind", "gravity_equilibrium"},
+                                   {"method", "Newton on the generalized forces at u = 0 (model/equilibrium.h)"},
+                                   {"converged", eq->converged},
+                                   {"iterations", eq->iterations},
+                                   {"residual_force_N", num(eq->residual_force)},
+                                   {"residual_moment_N_m", num(eq->residual_moment)},
+                                   {"residual_accel", num(eq->residual_accel)},
+                                   {"body", eq->head},
+                                   {"rotation_from_nominal_deg", num(fromSI(eq->head_rotation, "deg"))},
+                                   {"displacement_from_nominal_mm", num(fromSI(eq->head_displacement, "mm"))},
+                                   {"text", eq->describe()}};
         json scores = json::array();
         for (const auto& s : v.scores) {
             scores.push_back({{"channel", s.channel}, {"unit", s.unit}, {"samples", s.samples}, {"iso18571", {{"corridor", num(s.iso.corridor)}, {"phase", num(s.iso.phase)}, {"magnitude", num(s.iso.magnitude)}, {"slope", num(s.iso.slope)}, {"total", num(s.iso.total)}, {"grade", s.iso.grade}, {"shift_ms", num(s.iso.shift_s * 1e3)}}}, {"sprague_geers", {{"M", num(s.sprague_geers.M)}, {"P", num(s.sprague_geers.P)}, {"C", num(s.sprague_geers.C)}}}, {"rms_error", num(toDisplay(s.rms_error, s.unit))}, {"normalised_rms", num(s.normalised_rms)}, {"corridors", [&] {

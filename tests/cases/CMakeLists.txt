@@ -42,3 +42,6 @@ neckval_add_test(test_run_scores test_run_scores.cpp LIBS neckval_pipeline)
 # the seeds' lines (the table of every source statement and its check).
 neckval_add_test(test_statements_table test_statements_table.cpp)
 neckval_add_test(test_injury_outputs test_injury_outputs.cpp LIBS neckval_pipeline neckval_model)
+
+# Kang 2018 side: the settled start, and the data's base Fy against momentum.
+neckval_add_test(test_kang_side test_kang_side.cpp LIBS neckval_pipeline)
