@@ -28,3 +28,9 @@ target_compile_definitions(neckval_diagnosis_sweep PRIVATE NECKVAL_SOURCE_DIR="$
 add_executable(neckval_truth_bench truth_bench.cpp)
 target_link_libraries(neckval_truth_bench PRIVATE neckval_truth_trial neckval_warnings)
 target_compile_definitions(neckval_truth_bench PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 20 part 2: the eigenvalues of a case's linearised start state, the
+# fastest modes named, and the step RK-Merson's stability allows for each.
+find_package(Eigen3 REQUIRED)
+add_executable(neckval_linearize linearize.cpp)
+target_link_libraries(neckval_linearize PRIVATE neckval_io neckval_model neckval_simbody Eigen3::Eigen neckval_warnings)
