@@ -360,6 +360,13 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
 
 double SimbodyModel::Impl::calcLawTau(const State& s, const LawEntry& e) const { return lawForce->calcTau(s, e, nullptr); }
 
+void SimbodyModel::calcElementStiffnessDamping(const State& s, Matrix& K, Matrix& D) const {
+    const int nu = s.getNU();
+    K.resize(nu, nu), D.resize(nu, nu);
+    K = 0, D = 0;
+    if (impl_->spatial) impl_->spatial->addElementStiffnessDamping(s, K, D);
+}
+
 EnergyBreakdown SimbodyModel::calcEnergy(const State& s) const {
     const Impl& m = *impl_;
     EnergyBreakdown e;

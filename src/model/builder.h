@@ -25,6 +25,9 @@
 #include "model/spec.h"
 
 namespace SimTK {
+template <class ELT>
+class Matrix_;
+typedef Matrix_<double> Matrix;
 class MultibodySystem;
 class State;
 }  // namespace SimTK
@@ -72,6 +75,11 @@ public:
     void recordInitialPositions(const SimTK::State& state);
 
     EnergyBreakdown calcEnergy(const SimTK::State& state) const;
+    // The generalized stiffness K and damping D at `state` (nu x nu, row /
+    // column = mobility) of the 6x6 elements and, with [muscle_active], the
+    // muscles (zero for models without them): the stiff part of the
+    // Jacobian, for the rosenbrock-w integrator (sim/rosenbrock.h).
+    void calcElementStiffnessDamping(const SimTK::State& state, SimTK::Matrix& K, SimTK::Matrix& D) const;
     const BaseDrive& getDrive() const;
     // The history variables of the joint laws (hysteresis anchors), packed,
     // so output states can be rebuilt between integrator steps.

@@ -327,6 +327,65 @@ double SpatialParts::calcElasticEnergy(const State& s) const {
     return u;
 }
 
+void SpatialParts::addElementStiffnessDamping(const State& s, Matrix& K, Matrix& D) const {
+    for (const auto& e : d_->elements) {
+        const IntervertebralParams p = e.at(s.getTime());
+        const auto Ke = calcIntervertebralStiffness(p, d_->deformation(s, e));
+        const int u0 = d_->matter->getMobilizedBody(e.mbx).getFirstUIndex(s);
+        for (int i = 0; i < 6; ++i) {
+            for (int j = 0; j < 6; ++j) K(u0 + kBushingOf[i], u0 + kBushingOf[j]) += Ke[i][j];
+            D(u0 + kBushingOf[i], u0 + kBushingOf[i]) += p.A * p.d[i];
+        }
+    }
+    // The active muscles' tension along its line, F(L, Ldot): K += dF/dL
+    // g g^T, D += dF/dLdot g g^T with g = dL/du (the line's unit forces
+    // mapped to the mobilities); the geometric term F dg/dq (F/L ~ 1e3 N/m)
+    // is left out. Without [muscle_active] the muscles are left out: the
+    // passive runs' steps are not held by them (accuracy-limited steps,
+    // bench/README.md), and each muscle costs a pass over the tree here.
+    // With it, the active variant of nbdl-frontal-15g took 2130 steps
+    // without these terms, 749 with them (the force-velocity damping
+    // otherwise sets an explicit stability limit).
+    if (!d_->active) return;
+    const int nu = s.getNU();
+    Vector g(nu);
+    if (!K.hasContiguousData() || !D.hasContiguousData())
+        throw std::logic_error("addElementStiffnessDamping: K and D must own contiguous storage");
+    double* Kp = K.updContiguousScalarData();
+    double* Dp = D.updContiguousScalarData();
+    std::vector<int> nz;
+    std::vector<double> gv;
+    for (size_t i = 0; i < d_->muscles.size(); ++i) {
+        const Muscle& m = d_->muscles[i];
+        Vec3 n;
+        double L, Ldot;
+        d_->line(s, m, n, L, Ldot);
+        if (L == 0) continue;
+        // Central differences of the scalar laws: steps 1e-7 of the length
+        // and 1e-5 m/s (|Ldot| up to about 1 m/s in these runs).
+        const double dL = 1e-7 * L, dV = 1e-5;
+        const double kF = (d_->tension(s, i, L + dL, Ldot) - d_->tension(s, i, L - dL, Ldot)) / (2 * dL);
+        const double cF = (d_->tension(s, i, L, Ldot + dV) - d_->tension(s, i, L, Ldot - dV)) / (2 * dV);
+        if (kF == 0 && cF == 0) continue;
+        const Array_<MobilizedBodyIndex> bodies{m.insertion, m.origin};
+        const Array_<Vec3> stations{m.p_insertion, m.p_origin};
+        Vector_<Vec3> unit(2);
+        unit[0] = n, unit[1] = -n;
+        d_->matter->multiplyByStationJacobianTranspose(s, bodies, stations, unit, g);
+        nz.clear();
+        for (int r = 0; r < nu; ++r)
+            if (g[r] != 0) nz.push_back(r), gv.push_back(g[r]);
+        // (the outer products are symmetric: the storage order does not matter)
+        for (size_t a = 0; a < nz.size(); ++a)
+            for (size_t b = 0; b < nz.size(); ++b) {
+                const size_t at = static_cast<size_t>(nz[a]) * static_cast<size_t>(nu) + static_cast<size_t>(nz[b]);
+                const double gg = gv[a] * gv[b];
+                Kp[at] += kF * gg, Dp[at] += cF * gg;
+            }
+        gv.clear();
+    }
+}
+
 double SpatialParts::calcDissipationPower(const State& s) const {
     double p = 0;
     for (const auto& e : d_->elements) {

@@ -98,6 +98,13 @@ public:
     std::vector<double> getBreakpoints() const;
     double calcElasticEnergy(const SimTK::State& s) const;     // elements + muscles, J
     double calcDissipationPower(const SimTK::State& s) const;  // element damping, W (>= 0)
+    // The generalized stiffness and damping at s: adds to K and D (nu x nu,
+    // resized and zeroed by the caller, contiguous) -d(mobility force)/dq
+    // and -d(mobility force)/du of every element (A K and A D in the
+    // Bushing's q order; exact: the element is linear per sign of t_x, t_z,
+    // phi_y) and, with [muscle_active], of every muscle along its line
+    // (dF/dL and dF/dLdot g g^T, g = dL/du; the geometric term F dg/dq left out).
+    void addElementStiffnessDamping(const SimTK::State& s, SimTK::Matrix& K, SimTK::Matrix& D) const;
 
     struct Data;
 
