@@ -731,9 +731,9 @@ CaseSpec loadCase(const std::string& case_dir) {
     cs.sim.t_end = readSetting(sim, "t_end", "s", cs.sim.t_end);
     cs.sim.output_dt = readSetting(sim, "output_dt", "s", cs.sim.output_dt);
     cs.sim.integrator = sim.str("integrator", false, cs.sim.integrator);
-    if (cs.sim.integrator != "rk-merson" && cs.sim.integrator != "rk3" &&
-        cs.sim.integrator != "cpodes")
-        sim.fail("integrator", "'" + cs.sim.integrator + "'; expected rk-merson, rk3 or cpodes");
+    if (cs.sim.integrator != "rk-merson" && cs.sim.integrator != "rk3" && cs.sim.integrator != "cpodes" &&
+        cs.sim.integrator != "rosenbrock-w")
+        sim.fail("integrator", "'" + cs.sim.integrator + "'; expected rk-merson, rk3, cpodes or rosenbrock-w");
     cs.sim.accuracy = sim.num("accuracy", false, cs.sim.accuracy);
     cs.sim.max_steps = sim.num("max_steps", false, cs.sim.max_steps);
     if (!(cs.sim.max_steps >= 10 && cs.sim.max_steps <= 1e8))

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "model/builder.h"
+#include "sim/rosenbrock.h"
 
 namespace neckval {
 using namespace SimTK;
@@ -54,6 +55,41 @@ std::unique_ptr<Integrator> makeIntegrator(const MultibodySystem& sys, const Sim
     integ->setFinalTime(s.t_end);
     return integ;
 }
+
+// One interface over Simbody's integrators and the Rosenbrock-W stepper
+// (sim/rosenbrock.h): a step toward a stop, the state after it, the counts.
+class Stepper {
+public:
+    Stepper(const SimbodyModel& model, const SimulationSettings& s) {
+        const MultibodySystem& sys = model.getSystem();
+        if (s.integrator == "rosenbrock-w")
+            rw_ = std::make_unique<RosenbrockWIntegrator>(
+                sys, s.accuracy, s.t_end,
+                [&model](const State& st, Matrix& K, Matrix& D) { model.calcElementStiffnessDamping(st, K, D); });
+        else integ_ = makeIntegrator(sys, s);
+    }
+    void initialize(const State& s0) { rw_ ? rw_->initialize(s0) : integ_->initialize(s0); }
+    bool isSimulationOver() const { return rw_ ? rw_->isSimulationOver() : integ_->isSimulationOver(); }
+    double getTime() const { return rw_ ? rw_->getTime() : integ_->getTime(); }
+    const State& getState() const { return rw_ ? rw_->getState() : integ_->getState(); }
+    // Empty, or why the integrator stopped before the final time.
+    std::string stepTo(double t) {
+        if (rw_) {
+            rw_->stepTo(t);
+            return "";
+        }
+        const Integrator::SuccessfulStepStatus status = integ_->stepTo(t);
+        if (status == Integrator::EndOfSimulation && integ_->getTerminationReason() != Integrator::ReachedFinalTime)
+            return Integrator::getTerminationReasonString(integ_->getTerminationReason());
+        return "";
+    }
+    int getNumStepsTaken() const { return rw_ ? rw_->getNumStepsTaken() : integ_->getNumStepsTaken(); }
+    int getNumRealizations() const { return rw_ ? rw_->getNumRealizations() : integ_->getNumRealizations(); }
+
+private:
+    std::unique_ptr<Integrator> integ_;
+    std::unique_ptr<RosenbrockWIntegrator> rw_;
+};
 
 std::string describeState(const State& s) {
     std::ostringstream os;
@@ -171,13 +207,13 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
     stops.push_back(settings.t_end);
     size_t nextStop = 0;
 
-    auto integ = makeIntegrator(sys, settings);
+    auto integ = std::make_unique<Stepper>(model, settings);
     integ->initialize(s0);
     while (!integ->isSimulationOver()) {
-        Integrator::SuccessfulStepStatus status;
+        std::string stopped;
         try {
             while (nextStop + 1 < stops.size() && stops[nextStop] <= integ->getTime()) ++nextStop;
-            status = integ->stepTo(stops[nextStop]);
+            stopped = integ->stepTo(stops[nextStop]);
         } catch (const std::exception& e) {
             const State& s = integ->getState();
             throw SimulationError("integration failed at t = " + std::to_string(s.getTime()) +
@@ -191,9 +227,8 @@ Series simulate(SimbodyModel& model, const SimulationSettings& settings,
             throw SimulationError("state became NaN or infinite at t = " + std::to_string(s.getTime()) +
                                       " s (" + describeState(s) + "); likely an unstable parameter set",
                                   s.getTime());
-        if (status == Integrator::EndOfSimulation && integ->getTerminationReason() != Integrator::ReachedFinalTime)
-            throw SimulationError("integration stopped at t = " + std::to_string(s.getTime()) + " s: " +
-                                      Integrator::getTerminationReasonString(integ->getTerminationReason()),
+        if (!stopped.empty())
+            throw SimulationError("integration stopped at t = " + std::to_string(s.getTime()) + " s: " + stopped,
                                   s.getTime());
         if (static_cast<double>(steps.size()) > settings.max_steps)
             throw SimulationError("integrator took more than " + std::to_string(static_cast<long>(settings.max_steps)) +

@@ -184,7 +184,7 @@ TEST_F(CaseErrors, ChannelUnitOfWrongDimension) {
 TEST_F(CaseErrors, BadIntegratorName) {
     const int line = edit(casePath_, "integrator = \"rk-merson\"", "integrator = \"rk45\"");
     const auto m = loadError();
-    EXPECT_HAS(m, at(casePath_, line) + "simulation.integrator: 'rk45'; expected rk-merson, rk3 or cpodes");
+    EXPECT_HAS(m, at(casePath_, line) + "simulation.integrator: 'rk45'; expected rk-merson, rk3, cpodes or rosenbrock-w");
 }
 
 TEST_F(CaseErrors, TomlSyntaxError) {

@@ -10,3 +10,5 @@ neckval_add_test(test_base_rotation test_base_rotation.cpp LIBS neckval_diagnose
 neckval_add_test(test_declared_accuracy test_declared_accuracy.cpp LIBS neckval_sim neckval_io)
 # Active muscles (activation step response) and the gravity equilibrium (residual, hold).
 neckval_add_test(test_active_equilibrium test_active_equilibrium.cpp LIBS neckval_sim neckval_io)
+# Issue 20 part 2: the rosenbrock-w integrator against RK-Merson's 1e-9 solution on NBDL 15 g.
+neckval_add_test(test_rosenbrock test_rosenbrock.cpp LIBS neckval_sim neckval_io)

@@ -1,0 +1,66 @@
+// The rosenbrock-w integrator (sim/rosenbrock.h) on the NBDL 10-body model
+// against the existing RK-Merson path: every channel within 0.02 % of its
+// peak of RK-Merson's 1e-9 solution (the declared-accuracy check of
+// test_declared_accuracy, with the 1e-9 reference from the integrator the
+// case declares), at the accuracy the rosenbrock-w path needs for it (3e-6:
+// bench/README.md "A linearly implicit integrator"), in fewer than half the
+// derivative evaluations of RK-Merson at the case's own accuracy. On
+// nbdl-frontal-15g's passive baseline (the elements' Jacobian alone) and
+// nbdl-frontal-8g's default calibrated_active (the active muscles' terms
+// too, and the activations as states).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "io/spec_io.h"
+#include "model/builder.h"
+#include "sim/simulate.h"
+
+using namespace neckval;
+
+namespace {
+
+void checkAgainstRkMerson(const std::string& caseId, const std::string& variant) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/" + caseId);
+    ASSERT_EQ(cs.sim.integrator, "rk-merson");
+    SimbodyModel model(cs.modelFor(variant), loadDrive(cs));
+    SimulationSettings tight = cs.sim, rw = cs.sim;
+    tight.accuracy = 1e-9;
+    rw.integrator = "rosenbrock-w";
+    rw.accuracy = 3e-6;
+    SimulationStats stRef, stRkm, stRw;
+    const Series ref = simulate(model, tight, cs.channels, &stRef);
+    simulate(model, cs.sim, cs.channels, &stRkm);
+    const Series s = simulate(model, rw, cs.channels, &stRw);
+    std::printf("%s [%s] rk-merson %g: %d steps, %d + %d evaluations; rosenbrock-w %g: %d steps, %d + %d evaluations\n",
+                caseId.c_str(), variant.c_str(), cs.sim.accuracy, stRkm.steps, stRkm.evaluations, stRkm.output_evaluations, rw.accuracy, stRw.steps,
+                stRw.evaluations, stRw.output_evaluations);
+    ASSERT_EQ(s.t.size(), ref.t.size());
+    for (const auto& rc : ref.channels) {
+        const auto& v = s.get(rc.name).values;
+        double diff = 0, peak = 0;
+        for (size_t k = 0; k < v.size(); ++k) {
+            diff = std::max(diff, std::abs(v[k] - rc.values[k]));
+            peak = std::max(peak, std::abs(rc.values[k]));
+        }
+        std::printf("  %-24s %9.4f %% of peak\n", rc.name.c_str(), peak > 0 ? 100 * diff / peak : 0.0);
+        // 0.02 % of the channel's peak (the cases' declared-accuracy check).
+        EXPECT_LE(diff, 2e-4 * peak + 1e-12) << caseId << " " << rc.name << " [" << rc.si_unit << "]";
+    }
+    // Measured 4032 against 11130 (15 g) and 2922 against 9270 (8 g,
+    // bench/README.md): the stiff damping no longer holds the step; fewer
+    // than half is the claim checked here.
+    EXPECT_LT(stRw.evaluations, stRkm.evaluations / 2) << caseId;
+}
+
+}  // namespace
+
+TEST(RosenbrockW, NbdlFrontal15gBaselineWithinTheDeclaredAccuracyOfRkMerson) {
+    checkAgainstRkMerson("nbdl-frontal-15g", "baseline");
+}
+
+TEST(RosenbrockW, NbdlFrontal8gActiveMusclesWithinTheDeclaredAccuracyOfRkMerson) {
+    checkAgainstRkMerson("nbdl-frontal-8g", "calibrated_active");
+}
