@@ -363,7 +363,10 @@ double SimbodyModel::Impl::calcLawTau(const State& s, const LawEntry& e) const {
 void SimbodyModel::calcElementStiffnessDamping(const State& s, Matrix& K, Matrix& D) const {
     const int nu = s.getNU();
     K.resize(nu, nu), D.resize(nu, nu);
-    K = 0, D = 0;
+    // (zeroed through the contiguous storage: a fill of Debian's checked
+    // Simbody costs about 25 instructions per element)
+    std::fill(K.updContiguousScalarData(), K.updContiguousScalarData() + nu * nu, 0.0);
+    std::fill(D.updContiguousScalarData(), D.updContiguousScalarData() + nu * nu, 0.0);
     if (impl_->spatial) impl_->spatial->addElementStiffnessDamping(s, K, D);
 }
 

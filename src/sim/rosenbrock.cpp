@@ -74,11 +74,22 @@ struct RosenbrockWIntegrator::Impl {
         for (int i = 0; i < nz; ++i) out[nq + nu + i] = st.getZDot()[i];
     }
     void buildStructuredJacobian() {
+        // M every step: every 4th step saved 7 % of the instructions but
+        // moved 8 g's worst channel from 0.0116 to 0.0160 % (of the 0.02 %
+        // gate; measured on nbdl-frontal-15g and -8g).
         sys.getMatterSubsystem().calcM(s, Ms);
         structured(s, Ks, Ds);
-        for (int i = 0; i < nu; ++i)
-            for (int j = 0; j < nu; ++j)
-                M(i, j) = Ms(uix[i], uix[j]), K(i, j) = Ks(uix[i], uix[j]), D(i, j) = Ds(uix[i], uix[j]);
+        // Through the contiguous storage (an element access of Debian's
+        // checked Simbody costs more than the copy itself); symmetric
+        // matrices, so the storage order does not matter.
+        const int ld = Ms.nrow();
+        const double *pm = Ms.getContiguousScalarData(), *pk = Ks.getContiguousScalarData(),
+                     *pd = Ds.getContiguousScalarData();
+        for (int j = 0; j < nu; ++j)
+            for (int i = 0; i < nu; ++i) {
+                const size_t at = static_cast<size_t>(uix[i]) + static_cast<size_t>(uix[j]) * static_cast<size_t>(ld);
+                M(i, j) = pm[at], K(i, j) = pk[at], D(i, j) = pd[at];
+            }
         ++jacs;
         factored = false;
     }
