@@ -18,6 +18,18 @@ cp -r "$SRC/params" "$W/params"  # the calibrated variant's parameter set
 C=$W/cases/kang2018-side
 sed -i 's/^t_end = { value = 200, unit = "ms" }/t_end = { value = 60, unit = "ms" }/; s/^interval = { value = \[0, 195\], unit = "ms" }/interval = { value = [0, 60], unit = "ms" }/' "$C/case.toml"
 grep -q 'value = \[0, 60\]' "$C/case.toml"
+# The two damping scales the side calibration added are dropped here: the
+# test is about the sparse grid; with all four free parameters it took
+# 348 s (load 4), with the two stiffness scales 19 s.
+python3 - "$C/case.toml" <<'PY'
+import re, sys
+p = sys.argv[1]
+s = open(p).read()
+n = len(re.findall(r'\[\[diagnosis\.free\]\]\nname = "(rot|trans)_damping_scale"', s))
+s = re.sub(r'\[\[diagnosis\.free\]\]\nname = "(rot|trans)_damping_scale"\nmode = "scale"\nparams = "[^"]*"\nlo = [0-9.]+\nhi = [0-9.]+\n', '', s)
+assert n == 2 and 'damping_scale' not in s, "expected the two damping scales in the case's [[diagnosis.free]]"
+open(p, 'w').write(s)
+PY
 "$NV" diagnose "$C" --reference "$SRC/tests/diagnosis/kang_side_sparse.csv" --quick --effects time_offset \
   --bootstrap 0 --windows 0 -j 1 --out "$W/out" > "$W/log" 2>&1 || { cat "$W/log"; exit 1; }
 python3 - "$W/out/diagnosis.json" <<'PY'
