@@ -36,6 +36,7 @@ TEST_P(DeclaredAccuracy, WithinTwoHundredthsOfAPercentOfATightSolution) {
     SimbodyModel model(cs.modelFor(cs.default_variant), loadDrive(cs));
     SimulationSettings tight = cs.sim;
     tight.accuracy = 1e-9;
+    tight.integrator = "rk-merson";  // the reference from Simbody's explicit method, whatever the case uses
     tight.max_steps = std::max(tight.max_steps, 1e6);
     ASSERT_GT(cs.sim.accuracy, tight.accuracy) << "nothing to check: the case already declares 1e-9";
     SimulationStats st, stTight;

@@ -1,8 +1,7 @@
 // The rosenbrock-w integrator (sim/rosenbrock.h) on the NBDL 10-body model
 // against the existing RK-Merson path: every channel within 0.02 % of its
 // peak of RK-Merson's 1e-9 solution (the declared-accuracy check of
-// test_declared_accuracy, with the 1e-9 reference from the integrator the
-// case declares), at the accuracy the rosenbrock-w path needs for it (3e-6:
+// test_declared_accuracy, whose 1e-9 reference is RK-Merson's), at the accuracy the rosenbrock-w path needs for it (3e-6:
 // bench/README.md "A linearly implicit integrator"), in fewer than half the
 // derivative evaluations of RK-Merson at the case's own accuracy. On
 // nbdl-frontal-15g's passive baseline (the elements' Jacobian alone) and
@@ -24,18 +23,21 @@ namespace {
 
 void checkAgainstRkMerson(const std::string& caseId, const std::string& variant) {
     const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/" + caseId);
-    ASSERT_EQ(cs.sim.integrator, "rk-merson");
+    // The case now declares rosenbrock-w; RK-Merson at 1e-5 is what it
+    // declared before (the loosest decade within 0.02 % of 1e-9).
+    ASSERT_EQ(cs.sim.integrator, "rosenbrock-w");
     SimbodyModel model(cs.modelFor(variant), loadDrive(cs));
-    SimulationSettings tight = cs.sim, rw = cs.sim;
+    SimulationSettings tight = cs.sim, rkm = cs.sim, rw = cs.sim;
+    tight.integrator = rkm.integrator = "rk-merson";
     tight.accuracy = 1e-9;
-    rw.integrator = "rosenbrock-w";
+    rkm.accuracy = 1e-5;
     rw.accuracy = 3e-6;
     SimulationStats stRef, stRkm, stRw;
     const Series ref = simulate(model, tight, cs.channels, &stRef);
-    simulate(model, cs.sim, cs.channels, &stRkm);
+    simulate(model, rkm, cs.channels, &stRkm);
     const Series s = simulate(model, rw, cs.channels, &stRw);
     std::printf("%s [%s] rk-merson %g: %d steps, %d + %d evaluations; rosenbrock-w %g: %d steps, %d + %d evaluations\n",
-                caseId.c_str(), variant.c_str(), cs.sim.accuracy, stRkm.steps, stRkm.evaluations, stRkm.output_evaluations, rw.accuracy, stRw.steps,
+                caseId.c_str(), variant.c_str(), rkm.accuracy, stRkm.steps, stRkm.evaluations, stRkm.output_evaluations, rw.accuracy, stRw.steps,
                 stRw.evaluations, stRw.output_evaluations);
     ASSERT_EQ(s.t.size(), ref.t.size());
     for (const auto& rc : ref.channels) {
