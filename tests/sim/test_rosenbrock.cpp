@@ -1,9 +1,9 @@
 // The rosenbrock-w integrator (sim/rosenbrock.h) on the NBDL 10-body model
 // against the existing RK-Merson path: every channel within 0.02 % of its
 // peak of RK-Merson's 1e-9 solution (the declared-accuracy check of
-// test_declared_accuracy, whose 1e-9 reference is RK-Merson's), at the accuracy the rosenbrock-w path needs for it (3e-6:
+// test_declared_accuracy), at the accuracy the cases declare for it (3e-6:
 // bench/README.md "A linearly implicit integrator"), in fewer than half the
-// derivative evaluations of RK-Merson at the case's own accuracy. On
+// derivative evaluations of RK-Merson at 1e-5, its former setting. On
 // nbdl-frontal-15g's passive baseline (the elements' Jacobian alone) and
 // nbdl-frontal-8g's default calibrated_active (the active muscles' terms
 // too, and the activations as states).
