@@ -571,13 +571,75 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
 
 namespace {
 
-// Step 6a, one residual: RMS per phase, Ljung-Box whiteness, cross-correlation with the input.
-ResidualStats testResidual(const FitTarget& T, const std::vector<double>& input, const std::vector<double>& r,
-                           const std::string& channel, const std::string& model) {
+// r minus its least-squares offset and slope in t.
+std::vector<double> removeOffsetAndDrift(const std::vector<double>& t, const std::vector<double>& r) {
+    const size_t N = std::min(t.size(), r.size());
+    double tm = 0, rm = 0;
+    for (size_t k = 0; k < N; ++k) {
+        tm += t[k];
+        rm += r[k];
+    }
+    tm /= static_cast<double>(N);
+    rm /= static_cast<double>(N);
+    double stt = 0, str = 0;
+    for (size_t k = 0; k < N; ++k) {
+        stt += (t[k] - tm) * (t[k] - tm);
+        str += (t[k] - tm) * (r[k] - rm);
+    }
+    const double b = stt > 0 ? str / stt : 0;
+    std::vector<double> d(N);
+    for (size_t k = 0; k < N; ++k) d[k] = r[k] - rm - b * (t[k] - tm);
+    return d;
+}
+
+double median(std::vector<double> v) {
+    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+}
+
+}  // namespace
+
+double calcPeakOverNoise(const std::vector<double>& t, const std::vector<double>& r) {
+    if (std::min(t.size(), r.size()) < 3) return 0;
+    std::vector<double> d = removeOffsetAndDrift(t, r);
+    const double m = median(d);
+    double peak = 0;
+    for (double& v : d) {
+        v = std::abs(v - m);
+        peak = std::max(peak, v);
+    }
+    const double sd = 1.4826 * median(d);
+    return sd > 0 ? peak / sd : 0;
+}
+
+double calcStructuredPart(const std::vector<double>& t, const std::vector<double>& r, double scale, double window) {
+    const size_t N = std::min(t.size(), r.size());
+    if (N < 3 || !(scale > 0)) return 0;
+    const std::vector<double> d = removeOffsetAndDrift(t, r);
+    std::vector<double> c(N + 1, 0.0);
+    for (size_t k = 0; k < N; ++k) c[k + 1] = c[k] + d[k];
+    // Centred moving average (a running sum), shortened at the ends.
+    const double dt = (t[N - 1] - t[0]) / static_cast<double>(N - 1);
+    const size_t h = static_cast<size_t>(std::max(0.0, std::round(window / dt / 2)));
+    double ss = 0;
+    for (size_t k = 0; k < N; ++k) {
+        const size_t a = k > h ? k - h : 0, e = std::min(N - 1, k + h);
+        const double m = (c[e + 1] - c[a]) / static_cast<double>(e + 1 - a);
+        ss += m * m;
+    }
+    return std::sqrt(ss / static_cast<double>(N)) / scale;
+}
+
+// Step 6a, one residual: RMS per phase, Ljung-Box whiteness, the structured part, cross-correlation with the input.
+ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<double>& input, const std::vector<double>& r,
+                           const std::string& model) {
     const size_t N = T.t.size();
     ResidualStats rs;
-    rs.channel = channel;
+    rs.channel = T.channels[ch];
     rs.model = model;
+    rs.structured = calcStructuredPart(T.t, r, T.scale[ch]);
+    rs.peak_over_noise = calcPeakOverNoise(T.t, r);
     const int phases = 3;
     for (int ph = 0; ph <= phases; ++ph)
         rs.phase_edges.push_back(T.t.front() + (T.t.back() - T.t.front()) * ph / phases);
@@ -640,6 +702,8 @@ ResidualStats testResidual(const FitTarget& T, const std::vector<double>& input,
     return rs;
 }
 
+namespace {
+
 // Step 6a: residuals of the nominal and the recalibrated model, and of the
 // named effect (what it leaves: noise, or still structure).
 void DiagnosisContext::testResiduals(const std::vector<const ModelCandidate*>& analysed, DiagnosisResult& R) const {
@@ -649,42 +713,72 @@ void DiagnosisContext::testResiduals(const std::vector<const ModelCandidate*>& a
     for (const ModelCandidate* c : analysed) {
         if (!c->fit.best.ok) continue;
         for (size_t ch = 0; ch < nc; ++ch)
-            R.residuals.push_back(testResidual(T, input, residual(c->fit.best, T, ch), T.channels[ch], c->id));
+            R.residuals.push_back(testResidual(T, ch, input, residual(c->fit.best, T, ch), c->id));
     }
 }
+
+}  // namespace
 
 // "none" is only a verdict on a model whose misfit looks like noise.
 // Structured (non-white) residuals that nothing in the catalog explains
 // are reported as such, with the best candidate's (not significant) gain.
+// Non-white alone is not structure: a lab record's noise is coloured and
+// filtered (AR(1) over ms, a CFC filter), so Ljung-Box fails on it at the
+// fit grid's spacing. The misfit must also have what the noise cannot
+// make: a structured part (offset and drift removed, smoothed over
+// kStructureWindow) of at least [diagnosis] min_change, the smallest change
+// an effect must add to be named, or a peak of kPeakOverNoise robust sd (a
+// short event, a joint stop's impact, that smoothing dilutes). Measured on
+// the nominal residuals of 100 truth draws per mechanism
+// (bench/noise_gate_explore.cpp; bench/README.md, "The noise gate").
 void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
                       DiagnosisResult& R) {
-    if (R.verdict == "none") {
-        int nonWhite = 0, n = 0;
-        for (const auto& rs : R.residuals)
-            if (rs.model == "nominal") {
-                ++n;
-                nonWhite += !rs.white;
-            }
-        // A misfit below 1 % of the reference RMS is adequate whatever its
-        // structure (a model against its own output leaves only
-        // integration-level, correlated, residuals).
-        if (n > 0 && 2 * nonWhite > n && nom.fit.best.objective > 1e-4) {
-            R.verdict = "unexplained";
-            const ModelCandidate* b = &rec;
-            for (const auto& c : eff)
-                if (c.fit.best.ok && c.fit.best.objective < b->fit.best.objective) b = &c;
-            R.best_id = b->id;
-            R.confidence = 0;
-            R.verdict_text = "unexplained: the residuals are structured (not white in " + std::to_string(nonWhite) + " of " +
-                             std::to_string(n) +
-                             " channels), but neither refitting nor any catalogued effect improves the "
-                             "model by the threshold once residual correlation is accounted for; best candidate " +
-                             b->id +
-                             " (objective " + std::to_string(b->fit.best.objective) + " against " +
-                             std::to_string(nom.fit.best.objective) + " nominal), not significant";
+    R.verdict_whiteness_only = R.verdict;
+    if (R.verdict != "none") return;
+    int nonWhite = 0, n = 0;
+    const ResidualStats *most = nullptr, *peak = nullptr;  // the largest structured part, the largest peak
+    for (const auto& rs : R.residuals)
+        if (rs.model == "nominal") {
+            ++n;
+            nonWhite += !rs.white;
+            if (!most || rs.structured > most->structured) most = &rs;
+            if (!peak || rs.peak_over_noise > peak->peak_over_noise) peak = &rs;
         }
+    // A misfit below 1 % of the reference RMS is adequate whatever its
+    // structure (a model against its own output leaves only
+    // integration-level, correlated, residuals).
+    if (!(n > 0 && 2 * nonWhite > n && nom.fit.best.objective > 1e-4)) return;
+    R.verdict_whiteness_only = "unexplained";
+    const std::string notWhite = "not white in " + std::to_string(nonWhite) + " of " + std::to_string(n) + " channels";
+    const std::string sizes = fmt::format(
+        "structured part (offset and linear drift removed, smoothed over {:.0f} ms) up to {:.1f} % of the "
+        "channel's RMS ({}), largest excursion {:.1f} robust noise sd ({})",
+        kStructureWindow * 1e3, 100 * most->structured, most->channel, peak->peak_over_noise, peak->channel);
+    if (most->structured < R.min_change && peak->peak_over_noise < kPeakOverNoise) {
+        R.verdict_text += fmt::format(
+            ". The nominal residuals are {} (Ljung-Box, 5 %), but their {}: below the floor of {:.0f} % an "
+            "effect must add to be named and below the {:.0f} sd no stationary noise reaches, it cannot be "
+            "told from the record's offset, drift and filtered (coloured) noise, so it is read as noise",
+            notWhite, sizes, 100 * R.min_change, kPeakOverNoise);
+        return;
     }
+    R.verdict = "unexplained";
+    const ModelCandidate* b = &rec;
+    for (const auto& c : eff)
+        if (c.fit.best.ok && c.fit.best.objective < b->fit.best.objective) b = &c;
+    R.best_id = b->id;
+    R.confidence = 0;
+    R.verdict_text = fmt::format(
+        "unexplained: the residuals are structured ({}; {}: {}), but neither refitting nor any catalogued "
+        "effect improves the model by the threshold once residual correlation is accounted for; best candidate "
+        "{} (objective {} against {} nominal), not significant",
+        notWhite, sizes,
+        most->structured >= R.min_change ? fmt::format("at or above the {:.0f} % floor", 100 * R.min_change)
+                                         : fmt::format("a peak no stationary noise reaches ({:.0f} sd)", kPeakOverNoise),
+        b->id, std::to_string(b->fit.best.objective), std::to_string(nom.fit.best.objective));
 }
+
+namespace {
 
 // Step 6b: the free parameters re-estimated on each sliding window, a
 // constancy test and a breakpoint estimate.
@@ -838,7 +932,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["case"] = r.case_id;
     j["variant"] = r.variant;
     j["reference"] = r.reference_label;
-    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"threshold_source", r.threshold_source}};
+    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"whiteness_only", r.verdict_whiteness_only}, {"threshold_source", r.threshold_source}};
     if (!r.held_out.best.empty()) {
         json ho = json::array();
         for (const auto& h : r.held_out.scores) ho.push_back({{"id", h.id}, {"minus2logL", num(h.m2logL)}, {"weight", num(h.weight)}});
@@ -880,7 +974,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
         for (double v : s.phase_rms) disp.push_back(fromSI(v, unit));
         std::vector<double> edges;
         for (double v : s.phase_edges) edges.push_back(v * 1e3);
-        res.push_back({{"channel", s.channel}, {"model", s.model}, {"phase_edges_ms", edges}, {"phase_rms", disp}, {"unit", unit}, {"ljung_box_q", num(s.ljung_box_q)}, {"ljung_box_crit_5pct", num(s.ljung_box_crit)}, {"white", s.white}, {"max_xcorr_with_input", num(s.max_xcorr_input)}, {"xcorr_lag_ms", num(s.xcorr_lag_ms)}});
+        res.push_back({{"channel", s.channel}, {"model", s.model}, {"phase_edges_ms", edges}, {"phase_rms", disp}, {"unit", unit}, {"ljung_box_q", num(s.ljung_box_q)}, {"ljung_box_crit_5pct", num(s.ljung_box_crit)}, {"white", s.white}, {"structured_of_rms", num(s.structured)}, {"peak_over_noise_sd", num(s.peak_over_noise)}, {"max_xcorr_with_input", num(s.max_xcorr_input)}, {"xcorr_lag_ms", num(s.xcorr_lag_ms)}});
     }
     j["residuals"] = res;
     json win = json::array();

@@ -23,8 +23,9 @@
 //     that predicts better); else "recalibrate" if
 //     recalibration beats the nominal model by the threshold; else "none"
 //     when the nominal residuals look like noise (Ljung-Box white in most
-//     channels), or "unexplained" when they are structured but nothing in
-//     the catalog earns its parameters. An effect is named only if it
+//     channels, or a structured part below [diagnosis] min_change: see
+//     checkUnexplained), or "unexplained" when they are structured but
+//     nothing in the catalog earns its parameters. An effect is named only if it
 //     also adds at least [diagnosis] min_change (default 2 %) of the
 //     channels' RMS to the recalibrated curves: smaller gains may be
 //     fitting an offset or drift the Gaussian likelihood does not model;
@@ -87,8 +88,48 @@ struct ResidualStats {
     std::vector<double> phase_edges;             // s
     double ljung_box_q = 0, ljung_box_crit = 0;  // lag 10 on decimated residuals
     bool white = false;
+    // RMS of the residual's structured part (offset and linear drift
+    // removed, then a centred moving average over kStructureWindow), over
+    // the channel's reference RMS: what a misfit is once the record's
+    // offset, drift and filtered noise are taken out (calcStructuredPart).
+    double structured = 0;
+    // The residual's largest excursion (offset and drift removed) over its
+    // robust noise sd (1.4826 x the median absolute deviation): a short
+    // event (a joint stop's impact) that smoothing dilutes below the floor
+    // but stationary noise does not make (calcPeakOverNoise).
+    double peak_over_noise = 0;
     double max_xcorr_input = 0, xcorr_lag_ms = 0;
 };
+
+// The smoothing window of the structured part (s). Lab noise on a filtered
+// record is correlated over its filter's impulse response and the sensor's
+// own correlation time (ms: the truth draws' AR(1) 0.3-5 ms, CFC 60-600);
+// a missing mechanism changes the response over its motion's phases (tens
+// of ms: BioSID's swing lasts 200 ms), and a short one (a stop's impact)
+// is caught by the peak test below instead. 20 ms chosen by measurement
+// over 10/20/40 ms on 100 truth draws per mechanism (bench/README.md,
+// "The noise gate"): effect-free draws above the floor 15/5/2 of 100,
+// every Coulomb friction, v|v| damping and head inertia draw kept at each;
+// 40 ms was not taken because its average has its first zero at 25 Hz
+// (20 ms: 50 Hz) and keeps 76 % of a 10 Hz misfit (20 ms: 94 %), where
+// head-neck responses and their misfits lie.
+constexpr double kStructureWindow = 0.020;
+
+// RMS of r's structured part over `scale` (see ResidualStats::structured):
+// r minus its least-squares offset and slope in t, averaged over a centred
+// window of `window` s (shortened at the ends), on a uniform grid t.
+double calcStructuredPart(const std::vector<double>& t, const std::vector<double>& r, double scale,
+                          double window = kStructureWindow);
+
+// Stationary Gaussian noise on a few hundred correlated samples does not
+// reach 6 robust sd (P(|z| > 6) = 2e-9 a sample; the truth draws'
+// effect-free residuals reached at most 4.6 in 100 draws x 2 channels,
+// their joint stops at least 8.3: bench/README.md, "The noise gate").
+constexpr double kPeakOverNoise = 6;
+
+// max |d - median d| / (1.4826 median |d - median d|), d = r minus its
+// least-squares offset and slope in t (0 when the deviation is 0).
+double calcPeakOverNoise(const std::vector<double>& t, const std::vector<double>& r);
 
 // Can a recalibration mimic the effect on this case's compared channels?
 // The effect's noise-free response at its typical size (each parameter's
@@ -148,6 +189,9 @@ struct DiagnosisResult {
     double confidence = 0;  // BIC weight of the verdict's model (capped by its held-out weight)
     HeldOutCheck held_out;
     std::vector<ResidualStats> residuals;
+    // The verdict the Ljung-Box test alone gave ("unexplained" where the
+    // size gate of checkUnexplained kept "none"): the truth bench's before.
+    std::string verdict_whiteness_only;
     std::vector<WindowEstimate> windows;
     double constancy_chi2 = 0, constancy_crit = 0;
     bool constant = true;
@@ -169,6 +213,22 @@ struct DiagnosisResult {
 // R.threshold, R.min_change; returns the effects that may be named, by BIC.
 std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
                                                  const std::vector<ModelCandidate>& eff, DiagnosisResult& R);
+
+// Step 6a, one residual r (model - reference) of channel ch of T: RMS per
+// phase, Ljung-Box whiteness, the structured part, cross-correlation with
+// the input (sampled on T.t). Exposed for its unit test.
+ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<double>& input, const std::vector<double>& r,
+                           const std::string& model);
+
+// After step 6a: a "none" verdict becomes "unexplained" when the nominal
+// model's residuals are not white (Ljung-Box) in most channels, the
+// objective exceeds 1e-4 (1 % of RMS) and some channel has structure the
+// noise cannot make: a structured part of at least R.min_change, or a
+// peak of at least kPeakOverNoise robust noise sd. A non-white residual
+// with neither is, with its reason in the text, noise. Reads
+// R.residuals (model "nominal"); exposed for its unit test.
+void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
+                      DiagnosisResult& R);
 
 MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
                         const std::string& id, const std::vector<EffectParam>& params);
