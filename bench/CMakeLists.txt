@@ -28,3 +28,7 @@ target_compile_definitions(neckval_diagnosis_sweep PRIVATE NECKVAL_SOURCE_DIR="$
 add_executable(neckval_truth_bench truth_bench.cpp)
 target_link_libraries(neckval_truth_bench PRIVATE neckval_truth_trial neckval_warnings)
 target_compile_definitions(neckval_truth_bench PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Issue 15's noise gate (checkUnexplained) on the truth draws' nominal residuals, no fits
+add_executable(neckval_noise_gate_explore noise_gate_explore.cpp)
+target_link_libraries(neckval_noise_gate_explore PRIVATE neckval_truth_trial neckval_warnings)
+target_compile_definitions(neckval_noise_gate_explore PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -10,7 +10,9 @@
 // issue's rates with 95 % Clopper-Pearson bounds, parameter and onset
 // errors, the reliability table and the time per diagnosis, once on BIC
 // alone (the verdict before the held-out check of diagnose/confidence.h,
-// from the same fits) and once with it.
+// from the same fits) and once with it, and once on the Ljung-Box test
+// alone (the unexplained rule before checkUnexplained's noise gate, the
+// same fits), with the verdict per kind of truth.
 //
 // Draw i uses mechanism (i / nNoise) % nMech and noise i % nNoise, with
 // its generator seeded by (seed, i): a draw is a function of its index and
@@ -128,6 +130,27 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
     std::printf("effect-free + parameter-only, named %s   (target <= 0.05, upper bound stated)\n", rate(freeNamed, nFree).c_str());
     std::printf("out-of-catalog, unexplained/<=0.5   %s   (target >= 0.80)\n", rate(outRight, nOut).c_str());
     std::printf("all, wrong name with conf >= 0.95   %s   (target <= 0.02)\n", rate(wrongConf, static_cast<int>(v.size())).c_str());
+    // Issue 15's noise gate: the verdict per kind of truth.
+    std::map<std::string, std::map<std::string, int>> byKind;
+    int nNone = 0, noneNone = 0, outUnexpl = 0;
+    for (const auto* o : v) {
+        const std::string col = o->named ? (o->confidence > 0.5 ? "named>0.5" : "named<=0.5") : o->verdict;
+        byKind[o->kind][col]++;
+        if (o->kind == "none") {
+            ++nNone;
+            noneNone += o->verdict == "none";
+        }
+        if (o->kind == "out_of_catalog") outUnexpl += o->verdict == "unexplained";
+    }
+    std::printf("verdict per kind of truth (none / recalibrate / unexplained / named <= 0.5 / named > 0.5)\n");
+    for (const auto& [k, row] : byKind) {
+        auto at = [&](const char* c) { return row.count(c) ? row.at(c) : 0; };
+        std::printf("  %-15s %3d %3d %3d %3d %3d\n", k.c_str(), at("none"), at("recalibrate"), at("unexplained"),
+                    at("named<=0.5"), at("named>0.5"));
+    }
+    std::printf("effect-free -> none                 %s\n", rate(noneNone, nNone).c_str());
+    std::printf("out-of-catalog -> unexplained       %s   (the rest of the rate above: none, recalibrate, a name <= 0.5)\n",
+                rate(outUnexpl, nOut).c_str());
     // Reliability: in each confidence bin, the fraction of verdicts that were right.
     std::printf("reliability (confidence bin: right / verdicts)\n");
     const double edges[] = {0, 0.5, 0.8, 0.95, 1.0000001};
@@ -220,7 +243,8 @@ int main(int argc, char** argv) {
                 std::printf("draw %3d %-11s %-9s %-22s rms %5.1f %% -> %-32s conf %.3f %s size err %.3f onset err %.1f ms (%.0f s) %s\n",
                             todo[k].rq.index, todo[k].rq.path.c_str(), todo[k].rq.noise.c_str(), todo[k].rq.mechanism.c_str(),
                             o.rms_change * 100, (o.verdict + (o.verdict_bic != o.verdict ? " (BIC: " + o.verdict_bic + ")" : "")).c_str(), o.confidence, o.right ? "RIGHT" : "WRONG", o.size_error,
-                            o.onset_error_ms, o.wall_seconds, o.truth["parameters"].dump().c_str());
+                            o.onset_error_ms, o.wall_seconds,
+                            (o.truth["parameters"].dump() + (o.verdict_whiteness != o.verdict ? " (Ljung-Box alone: " + o.verdict_whiteness + ")" : "")).c_str());
             std::fflush(stdout);
         }
     };
@@ -247,6 +271,12 @@ int main(int argc, char** argv) {
         std::vector<const TrialOutcome*> bicP;
         for (const auto& o : bic) bicP.push_back(&o);
         summarise(p + " truth, all noise models, BIC alone", bicP);
+        // The same fits on Ljung-Box alone (the unexplained rule before the noise gate).
+        std::vector<TrialOutcome> lb;
+        for (const auto* o : all) lb.push_back(asWhitenessOnly(*o));
+        std::vector<const TrialOutcome*> lbP;
+        for (const auto& o : lb) lbP.push_back(&o);
+        summarise(p + " truth, all noise models, Ljung-Box alone (no noise gate)", lbP);
         summarise(p + " truth, all noise models", all);
         if (noises.size() > 1)
             for (const auto& n : noises) {

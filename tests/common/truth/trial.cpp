@@ -33,6 +33,12 @@ TrialOutcome asBicOnly(const TrialOutcome& o) {
     return b;
 }
 
+TrialOutcome asWhitenessOnly(const TrialOutcome& o) {
+    TrialOutcome b = o;
+    setVerdict(b, o.verdict_whiteness, o.confidence_whiteness);
+    return b;
+}
+
 Trace simulateCatalog(const CaseSpec& cs, const BaseDrive& drive, const Mechanism& m) {
     const ModelSpec base = cs.modelFor(cs.default_variant);
     const std::string effect = m.id == "none" ? "" : m.id;
@@ -103,6 +109,10 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq) {
     const bool checked = !r.held_out.verdict_before.empty();
     o.verdict_bic = checked ? r.held_out.verdict_before : r.verdict;
     o.confidence_bic = checked ? r.held_out.confidence_before : r.confidence;
+    // The old rule differs only where the size gate kept "none" (its confidence then was 0).
+    const bool gated = r.verdict_whiteness_only == "unexplained" && r.verdict != "unexplained";
+    o.verdict_whiteness = gated ? "unexplained" : r.verdict;
+    o.confidence_whiteness = gated ? 0 : r.confidence;
     if (o.kind == "in_catalog") {
         const ModelSpec base = cs.modelFor(cs.default_variant);
         const auto ps = findEffectParams(o.expected, cs, base, nullptr);
@@ -120,7 +130,7 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq) {
                 }
         }
     }
-    o.truth["verdict"] = {{"id", o.verdict}, {"confidence", o.confidence}, {"ambiguous_with", o.ambiguous_with}, {"bic_only", {{"id", o.verdict_bic}, {"confidence", o.confidence_bic}}}, {"right", o.right}};  // no wall time: the file is deterministic
+    o.truth["verdict"] = {{"id", o.verdict}, {"confidence", o.confidence}, {"ambiguous_with", o.ambiguous_with}, {"bic_only", {{"id", o.verdict_bic}, {"confidence", o.confidence_bic}}}, {"whiteness_only", {{"id", o.verdict_whiteness}, {"confidence", o.confidence_whiteness}}}, {"right", o.right}};  // no wall time: the file is deterministic
     return o;
 }
 

@@ -39,10 +39,15 @@ struct TrialOutcome {
     bool skipped = false;     // the path cannot make this truth (synthesize: no catalog effect)
     std::string verdict_bic;  // before the held-out check (the same fits: BIC alone)
     double confidence_bic = 0;
+    std::string verdict_whiteness;  // on Ljung-Box alone, without checkUnexplained's size gate (the same fits)
+    double confidence_whiteness = 0;
 };
 
 // The outcome as BIC alone would have given it (verdict_bic, confidence_bic).
 TrialOutcome asBicOnly(const TrialOutcome& o);
+// The outcome as the Ljung-Box test alone would have given it (the rule
+// before the noise gate; verdict_whiteness, confidence_whiteness).
+TrialOutcome asWhitenessOnly(const TrialOutcome& o);
 
 // `biosid` is the case as loaded from cases/biosid-lateral-hnp.
 TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq);
