@@ -729,7 +729,7 @@ void DiagnosisContext::testResiduals(const std::vector<const ModelCandidate*>& a
 // kStructureWindow) of at least [diagnosis] min_change, the smallest change
 // an effect must add to be named, or a peak of kPeakOverNoise robust sd (a
 // short event, a joint stop's impact, that smoothing dilutes). Measured on
-// the nominal residuals of 100 truth draws per mechanism
+// the nominal residuals of 200 truth draws per mechanism
 // (bench/noise_gate_explore.cpp; bench/README.md, "The noise gate").
 void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
                       DiagnosisResult& R) {

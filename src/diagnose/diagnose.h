@@ -107,12 +107,13 @@ struct ResidualStats {
 // a missing mechanism changes the response over its motion's phases (tens
 // of ms: BioSID's swing lasts 200 ms), and a short one (a stop's impact)
 // is caught by the peak test below instead. 20 ms chosen by measurement
-// over 10/20/40 ms on 100 truth draws per mechanism (bench/README.md,
-// "The noise gate"): effect-free draws above the floor 15/5/2 of 100,
-// every Coulomb friction, v|v| damping and head inertia draw kept at each;
-// 40 ms was not taken because its average has its first zero at 25 Hz
-// (20 ms: 50 Hz) and keeps 76 % of a 10 Hz misfit (20 ms: 94 %), where
-// head-neck responses and their misfits lie.
+// over 10/20/40 ms on 200 truth draws per mechanism (bench/README.md,
+// "The noise gate"): of the 124 effect-free draws Ljung-Box calls
+// structured, 37/13/3 have a structured part at the floor; every Coulomb
+// friction, v|v| damping and head inertia draw is kept at each; 40 ms was
+// not taken because its average has its first zero at 25 Hz (20 ms:
+// 50 Hz) and keeps 76 % of a 10 Hz misfit (20 ms: 94 %), where head-neck
+// responses and their misfits lie.
 constexpr double kStructureWindow = 0.020;
 
 // RMS of r's structured part over `scale` (see ResidualStats::structured):
@@ -123,7 +124,7 @@ double calcStructuredPart(const std::vector<double>& t, const std::vector<double
 
 // Stationary Gaussian noise on a few hundred correlated samples does not
 // reach 6 robust sd (P(|z| > 6) = 2e-9 a sample; the truth draws'
-// effect-free residuals reached at most 4.6 in 100 draws x 2 channels,
+// effect-free residuals reached at most 4.6 in 200 draws x 2 channels,
 // their joint stops at least 8.3: bench/README.md, "The noise gate").
 constexpr double kPeakOverNoise = 6;
 
