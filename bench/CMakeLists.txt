@@ -34,3 +34,8 @@ target_compile_definitions(neckval_truth_bench PRIVATE NECKVAL_SOURCE_DIR="${PRO
 find_package(Eigen3 REQUIRED)
 add_executable(neckval_linearize linearize.cpp)
 target_link_libraries(neckval_linearize PRIVATE neckval_io neckval_model neckval_simbody Eigen3::Eigen neckval_warnings)
+
+# Issue 15's noise gate (checkUnexplained) on the truth draws' nominal residuals, no fits
+add_executable(neckval_noise_gate_explore noise_gate_explore.cpp)
+target_link_libraries(neckval_noise_gate_explore PRIVATE neckval_truth_trial neckval_warnings)
+target_compile_definitions(neckval_noise_gate_explore PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
