@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "common/series_compare.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
 #include "sim/simulate.h"
@@ -46,19 +47,7 @@ TEST_P(DeclaredAccuracy, WithinTwoHundredthsOfAPercentOfATightSolution) {
     std::printf("%s [%s] accuracy %g: %d + %d evaluations (1e-9: %d + %d)\n", cs.id.c_str(),
                 cs.default_variant.c_str(), cs.sim.accuracy, st.evaluations, st.output_evaluations,
                 stTight.evaluations, stTight.output_evaluations);
-    std::printf("  %-24s %14s %14s %9s\n", "channel", "max |diff|", "peak", "% of peak");
-    for (const auto& rc : ref.channels) {
-        const auto& v = s.get(rc.name).values;
-        double diff = 0, peak = 0;
-        for (size_t k = 0; k < v.size(); ++k) {
-            diff = std::max(diff, std::abs(v[k] - rc.values[k]));
-            peak = std::max(peak, std::abs(rc.values[k]));
-        }
-        std::printf("  %-24s %14.6g %14.6g %9.4f\n", rc.name.c_str(), diff, peak, peak > 0 ? 100 * diff / peak : 0.0);
-        // 0.02 % of the channel's peak; a channel that is zero throughout
-        // must stay at round-off.
-        EXPECT_LE(diff, 2e-4 * peak + 1e-12) << cs.id << " " << rc.name << " [" << rc.si_unit << "]";
-    }
+    expectWithinTwoHundredthsOfAPercent(s, ref, cs.id);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, DeclaredAccuracy, ::testing::ValuesIn(caseDirs()),

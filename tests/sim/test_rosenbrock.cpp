@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/series_compare.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
 #include "sim/simulate.h"
@@ -39,18 +40,7 @@ void checkAgainstRkMerson(const std::string& caseId, const std::string& variant)
     std::printf("%s [%s] rk-merson %g: %d steps, %d + %d evaluations; rosenbrock-w %g: %d steps, %d + %d evaluations\n",
                 caseId.c_str(), variant.c_str(), rkm.accuracy, stRkm.steps, stRkm.evaluations, stRkm.output_evaluations, rw.accuracy, stRw.steps,
                 stRw.evaluations, stRw.output_evaluations);
-    ASSERT_EQ(s.t.size(), ref.t.size());
-    for (const auto& rc : ref.channels) {
-        const auto& v = s.get(rc.name).values;
-        double diff = 0, peak = 0;
-        for (size_t k = 0; k < v.size(); ++k) {
-            diff = std::max(diff, std::abs(v[k] - rc.values[k]));
-            peak = std::max(peak, std::abs(rc.values[k]));
-        }
-        std::printf("  %-24s %9.4f %% of peak\n", rc.name.c_str(), peak > 0 ? 100 * diff / peak : 0.0);
-        // 0.02 % of the channel's peak (the cases' declared-accuracy check).
-        EXPECT_LE(diff, 2e-4 * peak + 1e-12) << caseId << " " << rc.name << " [" << rc.si_unit << "]";
-    }
+    expectWithinTwoHundredthsOfAPercent(s, ref, caseId);
     // Measured 4032 against 11130 (15 g) and 2922 against 9270 (8 g,
     // bench/README.md): the stiff damping no longer holds the step; fewer
     // than half is the claim checked here.
