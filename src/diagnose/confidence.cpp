@@ -14,6 +14,7 @@ namespace {
 struct FoldScore {
     double m2logL = 0;
     int evaluations = 0;
+    long integrator_evaluations = 0;
 };
 
 FoldScore scoreFold(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const TrialSpec& trial,
@@ -38,6 +39,7 @@ FoldScore scoreFold(const CaseSpec& cs, const FitTarget& target, const BaseDrive
     const Evaluation& e = r.best;
     FoldScore out;
     out.evaluations = r.evaluations;
+    out.integrator_evaluations = r.integrator_evaluations;
     if (!e.ok) {
         out.m2logL = 1e12;
         return out;
@@ -81,8 +83,10 @@ HeldOutCheck checkHeldOut(const CaseSpec& cs, const FitTarget& target, const Bas
         for (int f = 0; f < h.folds; ++f) {
             s.m2logL += fs[c * static_cast<size_t>(h.folds) + static_cast<size_t>(f)].m2logL;
             s.evaluations += fs[c * static_cast<size_t>(h.folds) + static_cast<size_t>(f)].evaluations;
+            s.integrator_evaluations += fs[c * static_cast<size_t>(h.folds) + static_cast<size_t>(f)].integrator_evaluations;
         }
         h.evaluations += s.evaluations;
+        h.integrator_evaluations += s.integrator_evaluations;
         minM = std::min(minM, s.m2logL);
         h.scores.push_back(s);
     }
@@ -109,6 +113,7 @@ void applyHeldOutCheck(DiagnosisResult& R, const CaseSpec& cs, const BaseDrive& 
     R.held_out.verdict_before = R.verdict;
     R.held_out.confidence_before = R.confidence;
     R.evaluations += R.held_out.evaluations;
+    R.integrator_evaluations += R.held_out.integrator_evaluations;
     double w = 0, wBest = 0;
     for (const auto& s : R.held_out.scores) {
         if (s.id == R.verdict) w = s.weight;

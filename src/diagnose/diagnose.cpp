@@ -109,6 +109,7 @@ MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseD
     FitProblem pe(cs, target, drive, {id, {}, params, nominal});
     const Evaluation ee = pe.evaluate(xe);
     m.evaluations += pe.evaluations();
+    m.integrator_evaluations += pe.integratorEvaluations();
     if (!ee.ok) return m;   // the effect does not integrate at its typical size: not a mimicry question
     FitTarget te = target;  // the effect's response as the reference, same grid, scales and weights
     te.ref = ee.sim;
@@ -122,6 +123,7 @@ MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseD
         m.mimicked = true;
         m.free_x = x0;
         m.evaluations += pr.evaluations();
+        m.integrator_evaluations += pr.integratorEvaluations();
         return m;
     }
     FitOptions fo;
@@ -136,6 +138,7 @@ MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseD
         if (r2.best.objective < r.best.objective) r = r2;
     }
     m.evaluations += pr.evaluations();
+    m.integrator_evaluations += pr.integratorEvaluations();
     m.unexplained = std::sqrt(std::max(0.0, r.best.objective)) / m.change;
     m.free_x = r.x;
     m.mimicked = m.unexplained < kMimicThreshold;
@@ -244,6 +247,7 @@ Effects DiagnosisContext::findEffectsToFit(DiagnosisResult& R) const {
         Effects kept;
         for (size_t i = 0; i < todo.size(); ++i) {
             R.evaluations += checks[i].evaluations;
+            R.integrator_evaluations += checks[i].integrator_evaluations;
             if (checks[i].mimicked && checks[i].change == 0)
                 R.skipped.push_back(todo[i].first + ": changes none of the compared channels at its typical size");
             else if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
@@ -481,6 +485,7 @@ void DiagnosisContext::findThreshold(const ModelCandidate& rec, DiagnosisResult&
             bo.quick = true;
             bo.progress = {};
             const DiagnosisResult br = diagnose(cs, variant, T.t, chans, "bootstrap", bo);
+            addCost(R, br.evaluations, br.integrator_evaluations, br.simulated_seconds);  // its simulations are this diagnosis's too
             double g = 0;
             for (const auto& c : br.candidates)
                 if (c.id != "nominal" && c.id != "recalibrate") g = std::max(g, -c.d_bic);
@@ -891,16 +896,48 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     const auto freeParams = findFreeParams(cs, nominal);
     const DiagnosisContext x{cs, variant, R.target, drive, nominal, freeParams, o};
 
-    ModelCandidate nom = x.fitNominal();        // 1
+    // Step costs: the candidates' own counts for the fits (added to R at
+    // the end), R's running count for the steps that add to it directly.
+    auto stepStart = std::chrono::steady_clock::now();
+    const auto endStep = [&](const char* name, int sims, long ievals) {
+        const auto now = std::chrono::steady_clock::now();
+        R.steps.push_back({name, sims, ievals, std::chrono::duration<double>(now - stepStart).count()});
+        stepStart = now;
+    };
+    const auto candidatesCost = [](const std::vector<ModelCandidate>& v, size_t from) {
+        std::pair<int, long> c{0, 0};
+        for (size_t i = from; i < v.size(); ++i) c.first += v[i].fit.evaluations, c.second += v[i].fit.integrator_evaluations;
+        return c;
+    };
+    const auto runningCost = [&R] { return std::pair<int, long>{R.evaluations, R.integrator_evaluations}; };
+    const auto endRunningStep = [&](const char* name, std::pair<int, long> before) {
+        endStep(name, R.evaluations - before.first, R.integrator_evaluations - before.second);
+    };
+
+    ModelCandidate nom = x.fitNominal();  // 1
+    endStep("nominal model", nom.fit.evaluations, nom.fit.integrator_evaluations);
     ModelCandidate rec = x.fitRecalibration();  // 2
+    endStep("recalibration", rec.fit.evaluations, rec.fit.integrator_evaluations);
     const std::vector<double> freeU =
         FitProblem(cs, R.target, drive, {"", freeParams, {}, nominal}).toUnit(rec.fit.x);
-    std::vector<ModelCandidate> eff = x.fitEffects(x.findEffectsToFit(R), rec);  // 3, 3a
-    x.fitPairs(rec, eff);                                                        // 3b
-    x.compareModels(nom, rec, eff, R);                                           // 4
-    x.findThreshold(rec, R);                                                     // 5
+    auto before = runningCost();
+    const Effects todo = x.findEffectsToFit(R);  // 3a: which effects a recalibration mimics
+    endRunningStep("mimicry screen", before);
+    std::vector<ModelCandidate> eff = x.fitEffects(todo, rec);  // 3
+    const auto single = candidatesCost(eff, 0);
+    endStep("single effects", single.first, single.second);
+    const size_t nSingle = eff.size();
+    x.fitPairs(rec, eff);  // 3b
+    const auto pairs = candidatesCost(eff, nSingle);
+    endStep("pairs", pairs.first, pairs.second);
+    x.compareModels(nom, rec, eff, R);  // 4
+    before = runningCost();
+    x.findThreshold(rec, R);  // 5
     const std::vector<const ModelCandidate*> ranked = decideVerdict(nom, rec, eff, R);
+    endRunningStep("comparison and threshold", before);
+    before = runningCost();
     applyHeldOutCheck(R, cs, drive, nominal, freeParams, rec, ranked, o);  // flexible candidates checked where their fit could not see
+    endRunningStep("held-out time blocks", before);
     R.candidates.push_back(nom);
     R.candidates.push_back(rec);
     for (const auto& c : eff) R.candidates.push_back(c);
@@ -909,7 +946,9 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         if (c->id == R.best_id && c != &nom && c != &rec) analysed.push_back(c);
     x.testResiduals(analysed, R);
     checkUnexplained(nom, rec, eff, R);
+    before = runningCost();
     if (o.windows > 1 && !freeParams.empty()) x.estimateWindows(freeU, R);  // 6b
+    endRunningStep("residual tests and windows", before);
     // The best effect's own onset is the sharper breakpoint estimate.
     for (const auto& c : R.candidates)
         if (c.id == R.verdict)
@@ -919,7 +958,9 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
                     break;
                 }
 
+    before = runningCost();
     x.scoreBeforeAfter(ref_t, ref_channels, R);
+    endRunningStep("scores before and after", before);
     for (const auto& c : R.candidates) addCost(R, c.fit.evaluations, c.fit.integrator_evaluations, c.fit.simulated_seconds);
     R.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return R;
@@ -982,6 +1023,9 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["windows"] = {{"estimates", win}, {"chi2", num(r.constancy_chi2)}, {"chi2_crit_5pct", num(r.constancy_crit)}, {"constant", r.constant}, {"breakpoint_ms", num(r.window_breakpoint_ms)}};
     j["breakpoint_ms"] = num(r.breakpoint_ms);  // the named effect's onset where it has one, else the windows'
     j["evaluations"] = r.evaluations;
+    json steps = json::array();
+    for (const auto& st : r.steps) steps.push_back({{"step", st.step}, {"simulations", st.simulations}, {"integrator_evaluations", st.integrator_evaluations}});
+    j["steps"] = steps;  // wall time is on the page: it differs run to run
     return j;
 }
 

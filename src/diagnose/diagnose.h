@@ -152,6 +152,7 @@ struct MimicCheck {
     double change = 0;           // RMS of the effect's change / reference RMS (objective units, square root)
     std::vector<double> free_x;  // the recalibration that mimics it (free parameters' own units)
     int evaluations = 0;         // simulations
+    long integrator_evaluations = 0;
     bool mimicked = false;       // unexplained < kMimicThreshold
 };
 constexpr double kMimicScreen = 0.3;      // above this after the quick polish: distinct, stop
@@ -163,12 +164,14 @@ struct HeldOutScore {
     double m2logL = 0;  // held-out -2 log L summed over the folds
     double weight = 0;  // predictive weight among the checked candidates
     int evaluations = 0;
+    long integrator_evaluations = 0;
 };
 struct HeldOutCheck {
     int folds = 2, blocks = 8;
     std::vector<HeldOutScore> scores;  // recalibrate first, then effects by BIC
     std::string best;                  // the largest held-out weight ("" when not run)
     int evaluations = 0;
+    long integrator_evaluations = 0;
     std::string verdict_before;  // the verdict and confidence on BIC alone
     double confidence_before = 0;
 };
@@ -203,6 +206,16 @@ struct DiagnosisResult {
     Series series_nominal, series_best;
     std::string best_id;
     double wall_seconds = 0;
+    // What each step of diagnose() cost, in order (issue 20: where a user's
+    // wait goes). Simulations are deterministic; wall time is not, so it
+    // goes to the page and the terminal, never to diagnosis.json.
+    struct StepCost {
+        std::string step;
+        int simulations = 0;
+        long integrator_evaluations = 0;
+        double wall_seconds = 0;
+    };
+    std::vector<StepCost> steps;
     int evaluations = 0;              // simulations, all stages
     long integrator_evaluations = 0;  // derivative evaluations over them
     double simulated_seconds = 0;

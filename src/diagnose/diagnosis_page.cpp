@@ -105,6 +105,13 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
       << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
       << " simulations, " << fmt::format("{:.1f}", r.wall_seconds) << " s.</p>\n";
+    if (!r.steps.empty()) {
+        h << "<details><summary>Where the time went (simulations and wall time per step)</summary><table><tr><th>step</th><th>simulations</th><th>derivative evaluations</th><th>wall s</th></tr>";
+        for (const auto& st : r.steps)
+            h << fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}</td></tr>", esc(st.step), st.simulations,
+                             st.integrator_evaluations, st.wall_seconds);
+        h << "</table></details>\n";
+    }
     if (j.contains("parameter_set"))
         h << "<p>Parameter set <code>" << esc(j["parameter_set"]["file"].get<std::string>()) << "</code>, fitted on "
           << esc(j["parameter_set"]["fitted_on"].get<std::string>()) << ".</p>\n";

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <unistd.h>
 
@@ -68,6 +69,17 @@ TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     const DiagnosisResult r = diagnose(cs, "ball_socket", ref.time(), chans, "synthetic viscoelastic", o);
     EXPECT_EQ(r.verdict, "axial_compliance") << r.verdict_text;
     EXPECT_GT(r.score_after.at(0).second, r.score_before.at(0).second);
+    // The step table (page, terminal, diagnosis.json "steps") accounts for
+    // every simulation the diagnosis ran, and the fits are where they went.
+    int sum = 0;
+    long derivatives = 0;
+    std::map<std::string, int> byStep;
+    for (const auto& st : r.steps) sum += st.simulations, derivatives += st.integrator_evaluations, byStep[st.step] = st.simulations;
+    EXPECT_EQ(sum, r.evaluations);
+    EXPECT_EQ(derivatives, r.integrator_evaluations);
+    EXPECT_GT(byStep["recalibration"], 0);
+    EXPECT_GT(byStep["single effects"], 0);
+    EXPECT_GT(byStep["scores before and after"], 0);
 }
 
 // VDT B9 (seed 000): Miller's constant-parameter model cannot match B9;
