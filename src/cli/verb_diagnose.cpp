@@ -197,10 +197,10 @@ void addDiagnoseVerbs(CLI::App& app) {
             for (size_t i = 0; i < r.score_before.size(); ++i)
                 std::printf("  %-22s ISO 18571 R %.3f -> %.3f (gain %+.3f)\n", r.score_before[i].first.c_str(),
                             r.score_before[i].second, r.score_after[i].second, r.score_after[i].second - r.score_before[i].second);
-            std::printf("  %-28s %11s %12s %8s\n", "step", "simulations", "derivatives", "wall s");
+            std::printf("  %-34s %11s %12s %8s\n", "step", "simulations", "derivatives", "wall s");
             for (const auto& st : r.steps)
-                std::printf("  %-28s %11d %12ld %8.1f\n", st.step.c_str(), st.simulations, st.integrator_evaluations, st.wall_seconds);
-            std::printf("  %-28s %11d %12ld %8.1f\n", "all", r.evaluations, r.integrator_evaluations, r.wall_seconds);
+                std::printf("  %-34s %11d %12ld %8.1f\n", st.step.c_str(), st.simulations, st.integrator_evaluations, st.wall_seconds);
+            std::printf("  %-34s %11d %12ld %8.1f\n", "all", r.evaluations, r.integrator_evaluations, r.wall_seconds);
             std::cout << "  report: " << (fs::path(dir) / "diagnosis.html").string() << "\n";
         });
     }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <random>
 
@@ -165,16 +166,21 @@ struct DiagnosisContext {
     std::vector<double> nominalFreeValues() const;
     ModelCandidate fitNominal() const;
     ModelCandidate fitRecalibration() const;
-    Effects findEffectsToFit(DiagnosisResult& R) const;
+    Effects findApplicableEffects(DiagnosisResult& R) const;
+    Effects keepDistinctEffects(const Effects& applicable, const std::vector<MimicCheck>& checks,
+                                DiagnosisResult& R) const;
     ModelCandidate fitEffect(const std::string& id, const std::vector<EffectParam>& params, const ModelCandidate& rec,
                              const std::vector<double>& nominalFreeX) const;
-    std::vector<ModelCandidate> fitEffects(const Effects& todo, const ModelCandidate& rec) const;
-    void fitPairs(const ModelCandidate& rec, std::vector<ModelCandidate>& eff) const;
+    std::vector<ModelCandidate> fitEffects(const Effects& todo, const std::vector<double>& cost,
+                                           const ModelCandidate& rec) const;
+    void fitPairs(const ModelCandidate& rec, std::vector<ModelCandidate>& eff,
+                  const std::vector<std::function<void()>>& alongside) const;
     void compareModels(ModelCandidate& nom, ModelCandidate& rec, std::vector<ModelCandidate>& eff,
                        DiagnosisResult& R) const;
     void findThreshold(const ModelCandidate& rec, DiagnosisResult& R) const;
     void testResiduals(const std::vector<const ModelCandidate*>& analysed, DiagnosisResult& R) const;
-    void estimateWindows(const std::vector<double>& freeU, DiagnosisResult& R) const;
+    void fitWindow(size_t w, const std::vector<double>& freeU, DiagnosisResult& R, std::mutex& mu) const;
+    void testWindowConstancy(DiagnosisResult& R) const;
     void scoreBeforeAfter(const std::vector<double>& ref_t,
                           const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,
                           DiagnosisResult& R) const;
@@ -226,10 +232,8 @@ ModelCandidate DiagnosisContext::fitRecalibration() const {
     return rec;
 }
 
-// Step 3: the applicable effects (the others into R.skipped), less those a
-// recalibration reproduces on these channels (3a: the data cannot tell
-// them apart, checkMimicry).
-Effects DiagnosisContext::findEffectsToFit(DiagnosisResult& R) const {
+// Step 3: the applicable effects (the others into R.skipped).
+Effects DiagnosisContext::findApplicableEffects(DiagnosisResult& R) const {
     std::vector<std::string> ids = o.effects;
     if (ids.empty())
         for (const auto& e : getEffectCatalog()) ids.push_back(e.id);
@@ -240,22 +244,25 @@ Effects DiagnosisContext::findEffectsToFit(DiagnosisResult& R) const {
         if (!why.empty()) R.skipped.push_back(id + ": " + why);
         else todo.push_back({id, params});
     }
-    if (!freeParams.empty() && !todo.empty()) {
-        say("checking which of " + std::to_string(todo.size()) + " effects a recalibration can mimic");
-        std::vector<MimicCheck> checks(todo.size());
-        parallelFor(todo.size(), o.jobs, [&](size_t i) { checks[i] = checkMimicry(cs, T, drive, nominal, todo[i].first, todo[i].second); });
-        Effects kept;
-        for (size_t i = 0; i < todo.size(); ++i) {
-            R.evaluations += checks[i].evaluations;
-            R.integrator_evaluations += checks[i].integrator_evaluations;
-            if (checks[i].mimicked && checks[i].change == 0)
-                R.skipped.push_back(todo[i].first + ": changes none of the compared channels at its typical size");
-            else if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
-            else kept.push_back(todo[i]);
-        }
-        todo = kept;
-    }
     return todo;
+}
+
+// Step 3a: less the effects a recalibration reproduces on these channels
+// (the data cannot tell them apart; checks[i] = checkMimicry of
+// applicable[i], or none at all when nothing was screened).
+Effects DiagnosisContext::keepDistinctEffects(const Effects& applicable, const std::vector<MimicCheck>& checks,
+                                              DiagnosisResult& R) const {
+    if (checks.empty()) return applicable;
+    Effects kept;
+    for (size_t i = 0; i < applicable.size(); ++i) {
+        R.evaluations += checks[i].evaluations;
+        R.integrator_evaluations += checks[i].integrator_evaluations;
+        if (checks[i].mimicked && checks[i].change == 0)
+            R.skipped.push_back(applicable[i].first + ": changes none of the compared channels at its typical size");
+        else if (checks[i].mimicked) R.mimicked.push_back(checks[i]);
+        else kept.push_back(applicable[i]);
+    }
+    return kept;
 }
 
 // Step 3, one effect: fitted with the free parameters in two stages.
@@ -332,12 +339,21 @@ ModelCandidate DiagnosisContext::fitEffect(const std::string& id, const std::vec
     return c;
 }
 
-std::vector<ModelCandidate> DiagnosisContext::fitEffects(const Effects& todo, const ModelCandidate& rec) const {
+// The fits start costliest first (cost[i]: an estimate for todo[i], or
+// empty), so that no long fit starts last while the other threads idle;
+// each result goes to its own slot, so the order changes no result.
+std::vector<ModelCandidate> DiagnosisContext::fitEffects(const Effects& todo, const std::vector<double>& cost,
+                                                         const ModelCandidate& rec) const {
     std::vector<ModelCandidate> eff(todo.size());
     std::mutex mu;
     int done = 0;
     const std::vector<double> nominalFreeX = nominalFreeValues();
-    parallelFor(todo.size(), o.jobs, [&](size_t i) {
+    std::vector<size_t> order(todo.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    if (cost.size() == todo.size())
+        std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return cost[a] > cost[b]; });
+    parallelFor(todo.size(), o.jobs, [&](size_t k) {
+        const size_t i = order[k];
         const auto& [id, params] = todo[i];
         eff[i] = fitEffect(id, params, rec, nominalFreeX);
         std::lock_guard<std::mutex> l(mu);
@@ -351,16 +367,24 @@ std::vector<ModelCandidate> DiagnosisContext::fitEffects(const Effects& todo, co
 // best clearly improves on the recalibration: two causes acting at once
 // (seed 000: c(t) and NPs1(t)). BIC then decides whether the pair earns
 // its extra parameters.
-void DiagnosisContext::fitPairs(const ModelCandidate& rec, std::vector<ModelCandidate>& eff) const {
+void DiagnosisContext::fitPairs(const ModelCandidate& rec, std::vector<ModelCandidate>& eff,
+                                const std::vector<std::function<void()>>& alongside) const {
     std::vector<size_t> order;
     for (size_t i = 0; i < eff.size(); ++i)
         if (eff[i].fit.best.ok && !eff[i].fit.x.empty()) order.push_back(i);
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return eff[a].fit.best.objective < eff[b].fit.best.objective; });
     std::vector<ModelCandidate> pairs;
-    if (order.size() >= 2 && eff[order[0]].fit.best.objective < 0.5 * rec.fit.best.objective) {
-        const size_t nPairs = std::min<size_t>(2, order.size() - 1);
-        pairs.resize(nPairs);
-        parallelFor(nPairs, o.jobs, [&](size_t q) {
+    size_t nPairs = 0;
+    if (order.size() >= 2 && eff[order[0]].fit.best.objective < 0.5 * rec.fit.best.objective)
+        nPairs = std::min<size_t>(2, order.size() - 1);
+    pairs.resize(nPairs);
+    // The independent work (the windows) fills the threads the pairs leave idle.
+    parallelFor(nPairs + alongside.size(), o.jobs, [&](size_t q) {
+        if (q >= nPairs) {
+            alongside[q - nPairs]();
+            return;
+        }
+        {
             const ModelCandidate& first = eff[order[0]];
             const ModelCandidate& second = eff[order[q + 1]];
             const std::string id = first.id + "+" + second.id;
@@ -374,8 +398,8 @@ void DiagnosisContext::fitPairs(const ModelCandidate& rec, std::vector<ModelCand
                   (second.k - static_cast<int>(second.fit.x.size()));
             pairs[q] = c;
             say("pair " + id + " fitted");
-        });
-    }
+        }
+    });
     for (auto& c : pairs) eff.push_back(c);
 }
 
@@ -787,12 +811,10 @@ namespace {
 
 // Step 6b: the free parameters re-estimated on each sliding window, a
 // constancy test and a breakpoint estimate.
-void DiagnosisContext::estimateWindows(const std::vector<double>& freeU, DiagnosisResult& R) const {
+// Step 6b, window w of o.windows (R.windows sized by the caller; mu guards R's cost).
+void DiagnosisContext::fitWindow(size_t w, const std::vector<double>& freeU, DiagnosisResult& R, std::mutex& mu) const {
     const size_t N = T.t.size();
-    std::mutex mu;
-    say("re-estimating the free parameters in " + std::to_string(o.windows) + " windows");
-    R.windows.resize(static_cast<size_t>(o.windows));
-    parallelFor(static_cast<size_t>(o.windows), o.jobs, [&](size_t w) {
+    {
         const double a = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w) / o.windows;
         const double b = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w + 1) / o.windows;
         // Only the window's samples count (the simulation still runs from 0).
@@ -810,7 +832,10 @@ void DiagnosisContext::estimateWindows(const std::vector<double>& freeU, Diagnos
         R.windows[w] = {a, b, fr.x, fr.se};
         std::lock_guard<std::mutex> l(mu);
         addCost(R, fr.evaluations, fr.integrator_evaluations, fr.simulated_seconds);
-    });
+    }
+}
+
+void DiagnosisContext::testWindowConstancy(DiagnosisResult& R) const {
     // Constancy: chi-square of the window estimates about their weighted mean.
     double chi2 = 0;
     int dof = 0;
@@ -916,20 +941,48 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
 
     ModelCandidate nom = x.fitNominal();  // 1
     endStep("nominal model", nom.fit.evaluations, nom.fit.integrator_evaluations);
-    ModelCandidate rec = x.fitRecalibration();  // 2
-    endStep("recalibration", rec.fit.evaluations, rec.fit.integrator_evaluations);
+    // 2 and 3a side by side: the mimicry screen does not need the
+    // recalibration (the recalibration is one thread's work).
+    const Effects applicable = x.findApplicableEffects(R);  // 3
+    std::vector<MimicCheck> checks(freeParams.empty() ? 0 : applicable.size());
+    if (!checks.empty())
+        x.say("checking which of " + std::to_string(checks.size()) + " effects a recalibration can mimic");
+    ModelCandidate rec;
+    parallelFor(1 + checks.size(), o.jobs, [&](size_t i) {
+        if (i == 0) rec = x.fitRecalibration();
+        else checks[i - 1] = checkMimicry(cs, R.target, drive, nominal, applicable[i - 1].first, applicable[i - 1].second);
+    });
+    auto before = runningCost();
+    const Effects todo = x.keepDistinctEffects(applicable, checks, R);
+    endStep("recalibration and mimicry screen", rec.fit.evaluations + R.evaluations - before.first,
+            rec.fit.integrator_evaluations + R.integrator_evaluations - before.second);
     const std::vector<double> freeU =
         FitProblem(cs, R.target, drive, {"", freeParams, {}, nominal}).toUnit(rec.fit.x);
-    auto before = runningCost();
-    const Effects todo = x.findEffectsToFit(R);  // 3a: which effects a recalibration mimics
-    endRunningStep("mimicry screen", before);
-    std::vector<ModelCandidate> eff = x.fitEffects(todo, rec);  // 3
+    // A fit's cost: its cost per simulation (the screen's) times its size.
+    std::vector<double> cost;
+    for (size_t i = 0; i < todo.size(); ++i)
+        for (size_t k = 0; k < checks.size(); ++k)
+            if (applicable[k].first == todo[i].first && checks[k].evaluations > 0)
+                cost.push_back(static_cast<double>(checks[k].integrator_evaluations) / checks[k].evaluations *
+                               static_cast<double>(1 + todo[i].second.size()) * (timeParamIndex(todo[i].second) >= 0 ? 3 : 1));
+    std::vector<ModelCandidate> eff = x.fitEffects(todo, cost, rec);  // 3
     const auto single = candidatesCost(eff, 0);
     endStep("single effects", single.first, single.second);
+    // 3b, with the windows (6b: they need only the recalibration) alongside.
     const size_t nSingle = eff.size();
-    x.fitPairs(rec, eff);  // 3b
+    std::mutex windowMu;
+    std::vector<std::function<void()>> windowFits;
+    if (o.windows > 1 && !freeParams.empty()) {
+        x.say("re-estimating the free parameters in " + std::to_string(o.windows) + " windows");
+        R.windows.resize(static_cast<size_t>(o.windows));
+        for (size_t w = 0; w < R.windows.size(); ++w)
+            windowFits.push_back([&, w] { x.fitWindow(w, freeU, R, windowMu); });
+    }
+    before = runningCost();
+    x.fitPairs(rec, eff, windowFits);
     const auto pairs = candidatesCost(eff, nSingle);
-    endStep("pairs", pairs.first, pairs.second);
+    endStep(windowFits.empty() ? "pairs" : "pairs and windows", pairs.first + R.evaluations - before.first,
+            pairs.second + R.integrator_evaluations - before.second);
     x.compareModels(nom, rec, eff, R);  // 4
     before = runningCost();
     x.findThreshold(rec, R);  // 5
@@ -946,9 +999,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         if (c->id == R.best_id && c != &nom && c != &rec) analysed.push_back(c);
     x.testResiduals(analysed, R);
     checkUnexplained(nom, rec, eff, R);
-    before = runningCost();
-    if (o.windows > 1 && !freeParams.empty()) x.estimateWindows(freeU, R);  // 6b
-    endRunningStep("residual tests and windows", before);
+    if (!windowFits.empty()) x.testWindowConstancy(R);  // 6b
     // The best effect's own onset is the sharper breakpoint estimate.
     for (const auto& c : R.candidates)
         if (c.id == R.verdict)

@@ -33,10 +33,14 @@
 //     cross-correlation with the input), sliding-window re-estimation of
 //     the free parameters with a constancy test and a breakpoint estimate.
 // Each step is a named helper in diagnose.cpp (fitNominal,
-// fitRecalibration, findEffectsToFit, fitEffects, fitPairs, compareModels,
-// findThreshold, decideVerdict, testResiduals, checkUnexplained,
-// estimateWindows, scoreBeforeAfter) on one DiagnosisContext; a new check
-// is one more helper called from diagnose().
+// fitRecalibration, findApplicableEffects, keepDistinctEffects, fitEffects,
+// fitPairs, compareModels, findThreshold, decideVerdict, testResiduals,
+// checkUnexplained, fitWindow, testWindowConstancy, scoreBeforeAfter) on
+// one DiagnosisContext; a new check is one more helper called from
+// diagnose(). Independent fits share the threads: the recalibration runs
+// beside the mimicry screen, the windows beside the pairs, and the effects
+// start costliest first; each result has its own slot, so neither the
+// thread count nor the order changes a result.
 // Limits: pairs only of the best effect with the next two (3b); the
 // likelihood is Gaussian; the bootstrap, when asked for, costs B times the fits.
 #pragma once

@@ -77,7 +77,7 @@ TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     for (const auto& st : r.steps) sum += st.simulations, derivatives += st.integrator_evaluations, byStep[st.step] = st.simulations;
     EXPECT_EQ(sum, r.evaluations);
     EXPECT_EQ(derivatives, r.integrator_evaluations);
-    EXPECT_GT(byStep["recalibration"], 0);
+    EXPECT_GT(byStep["recalibration and mimicry screen"], 0);
     EXPECT_GT(byStep["single effects"], 0);
     EXPECT_GT(byStep["scores before and after"], 0);
 }
