@@ -35,6 +35,9 @@ neckval_add_test(test_nbdl_conventions test_nbdl_conventions.cpp LIBS neckval_io
 # README's drop-in (tried with the 12 g files as a stand-in; needs python3).
 neckval_add_test(test_nbdl_blind_prediction test_nbdl_blind_prediction.cpp LIBS neckval_report)
 
+# Issue 14's head lag on variant calibrated_lag (15 g fitted, 12 g predicted).
+neckval_add_test(test_nbdl_head_lag test_nbdl_head_lag.cpp LIBS neckval_pipeline)
+
 # The human ceiling and the model against each run (pipeline/run_scores.h).
 neckval_add_test(test_run_scores test_run_scores.cpp LIBS neckval_pipeline)
 
