@@ -67,7 +67,7 @@ void expectLagReproduced(const std::string& caseId) {
     const Peak model = modelPeak(caseId, "head_lag"), vol = meanPeak(caseId, "head_lag");
     EXPECT_GE(model.value, 20 * kDeg) << caseId << ": head lag peak " << model.value / kDeg << " deg";
     EXPECT_NEAR(model.time, vol.time, 15 * kMs) << caseId << ": model peak at " << model.time / kMs
-                                                 << " ms, volunteers' mean at " << vol.time / kMs << " ms";
+                                                << " ms, volunteers' mean at " << vol.time / kMs << " ms";
     // The volunteers' own mean lag is the larger: the lag is not overshot.
     EXPECT_LT(model.value, vol.value) << caseId;
 }
