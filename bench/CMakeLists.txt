@@ -39,3 +39,8 @@ target_link_libraries(neckval_linearize PRIVATE neckval_io neckval_model neckval
 add_executable(neckval_noise_gate_explore noise_gate_explore.cpp)
 target_link_libraries(neckval_noise_gate_explore PRIVATE neckval_truth_trial neckval_warnings)
 target_compile_definitions(neckval_noise_gate_explore PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 14 part 6: seed 002's Table 5 sensitivity study on any NBDL variant (both sides of each row)
+add_executable(neckval_nbdl_sensitivity nbdl_sensitivity.cpp)
+target_link_libraries(neckval_nbdl_sensitivity PRIVATE neckval_pipeline neckval_io neckval_warnings)
+target_compile_definitions(neckval_nbdl_sensitivity PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

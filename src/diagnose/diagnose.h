@@ -157,7 +157,7 @@ struct MimicCheck {
     std::vector<double> free_x;  // the recalibration that mimics it (free parameters' own units)
     int evaluations = 0;         // simulations
     long integrator_evaluations = 0;
-    bool mimicked = false;       // unexplained < kMimicThreshold
+    bool mimicked = false;  // unexplained < kMimicThreshold
 };
 constexpr double kMimicScreen = 0.3;      // above this after the quick polish: distinct, stop
 constexpr double kMimicThreshold = 0.02;  // below this: indistinguishable (2 % of the effect's change)
