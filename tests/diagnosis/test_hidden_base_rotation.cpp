@@ -111,18 +111,16 @@ TEST(HiddenBaseRotation, NotNamedWhenAbsent) {
 // The living-neck effects (issue 14 part 5) hidden in the same way, each
 // against the rivals that also soften or delay the head's response: named
 // top-1, its size parameter within 10 % of the truth (calcSizeError), a
-// positive gain. DISABLED in the suite: one draw took 52 min at load 16-19
-// (a 10-body diagnosis with four rivals), beyond CI's budget; they belong
-// in bench/. Run them by hand:
-//   build/tests/diagnosis/test_hidden_base_rotation
-//     --gtest_also_run_disabled_tests --gtest_filter='HiddenLivingNeck.*'
-// Measured once (active_muscles, before the merge): named top-1, reflex
-// 0.766 for 0.8 hidden, delay 67.5 ms for 40 (not asserted: not recovered).
-// upper_joint_nonlinear, run by hand at stop 14 (load 3-5, 2 jobs): passed,
-// 493 s, 972 evaluations; named top-1 (dBIC -2177 against recalibrate, the
-// best rival upper_joint_compliance -355), factor 0.296 for 0.3 hidden,
-// width 7.7 for 8, k_end 407 for 300 (neither asserted). A
-// SELF-CHECK: the truth is made by the same effect code.
+// positive gain. Disabled in the suite while one draw took 52 min at load
+// 16-19 on RK-Merson; with the case on rosenbrock-w and the diagnosis's
+// threads shared (issue 20) both took 356 s together at load 3-4
+// (2026-12-24: active_muscles 259 s, upper_joint_nonlinear 97 s), so they
+// run again, label slow like the rest of this file. Measured then:
+// active_muscles named top-1 (reflex 0.753 for 0.8 hidden; delay 67.3 ms
+// for 40, not asserted: not recovered); upper_joint_nonlinear named top-1
+// (stop 14: factor 0.296 for 0.3, width 7.7 for 8, k_end 407 for 300;
+// only the factor asserted). A SELF-CHECK: the truth is made by the same
+// effect code.
 void expectNamed(const Blind& b, const std::string& effect, const std::string& size,
                  const std::vector<std::pair<std::string, double>>& set) {
     EXPECT_GT(b.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
@@ -143,14 +141,14 @@ void expectNamed(const Blind& b, const std::string& effect, const std::string& s
     EXPECT_GT(after, before) << "ISO 18571 gain";
 }
 
-TEST(HiddenLivingNeck, DISABLED_ActiveMusclesNamedWhenHidden) {
+TEST(HiddenLivingNeck, ActiveMusclesNamedWhenHidden) {
     const std::vector<std::pair<std::string, double>> set = {{"bracing", 0.1}, {"reflex", 0.8}, {"delay", 40.0}};
     const Blind b = diagnoseSynthetic("active_muscles", 227, set,
                                       {"active_muscles", "upper_joint_compliance", "stiffness_decay", "time_offset"});
     expectNamed(b, "active_muscles", "reflex", set);
 }
 
-TEST(HiddenLivingNeck, DISABLED_UpperJointNonlinearNamedWhenHidden) {
+TEST(HiddenLivingNeck, UpperJointNonlinearNamedWhenHidden) {
     const std::vector<std::pair<std::string, double>> set = {{"factor", 0.3}, {"width", 8.0}, {"k_end", 300.0}};
     const Blind b = diagnoseSynthetic("upper_joint_nonlinear", 229, set,
                                       {"upper_joint_nonlinear", "upper_joint_compliance", "time_offset"});
