@@ -99,17 +99,21 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     std::ostringstream h;
     h << "<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\"><title>diagnosis " << esc(cs.id)
       << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
-         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}.warn{background:#fff3e0}"
+         "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}td.n{text-align:right}.v{font-size:1.2em;padding:8px;background:#e3f2fd}.warn{background:#fff3e0}"
          "img{width:520px;border:1px solid #ddd}</style></head><body>\n";
     h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
     h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
       << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
       << " simulations, " << fmt::format("{:.1f}", r.wall_seconds) << " s.</p>\n";
     if (!r.steps.empty()) {
-        h << "<details><summary>Where the time went (simulations and wall time per step)</summary><table><tr><th>step</th><th>simulations</th><th>derivative evaluations</th><th>wall s</th></tr>";
-        for (const auto& st : r.steps)
-            h << fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}</td></tr>", esc(st.step), st.simulations,
-                             st.integrator_evaluations, st.wall_seconds);
+        h << "<details><summary>Where the time went (simulations and wall time per step)</summary><table><tr><th>step</th>"
+             "<th>simulations</th><th>derivative evaluations</th><th>wall s</th></tr>";
+        const auto row = [&h](const std::string& step, int sims, long derivs, double wall) {
+            h << fmt::format("<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{:.1f}</td></tr>",
+                             esc(step), sims, derivs, wall);
+        };
+        for (const auto& st : r.steps) row(st.step, st.simulations, st.integrator_evaluations, st.wall_seconds);
+        row("all", r.evaluations, r.integrator_evaluations, r.wall_seconds);
         h << "</table></details>\n";
     }
     if (j.contains("parameter_set"))
