@@ -24,6 +24,8 @@ FoldScore scoreFold(const CaseSpec& cs, const FitTarget& target, const BaseDrive
     FitTarget tr = target;
     tr.sample_weight.assign(N, 0.0);
     size_t nHo = 0;
+    // Blocks of equal sample counts: on the grid equal times, on a sparse
+    // reference's own points equal numbers of points (each fold weighs alike).
     for (size_t k = 0; k < N; ++k) {
         const int b = std::min(blocks - 1, static_cast<int>(static_cast<double>(k) * blocks / static_cast<double>(N)));
         held[k] = b % 2 == fold;

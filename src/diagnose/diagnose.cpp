@@ -414,6 +414,9 @@ void DiagnosisContext::compareModels(ModelCandidate& nom, ModelCandidate& rec, s
         if (c->fit.best.ok && c->fit.best.objective < best->fit.best.objective) best = c;
     const size_t nc = T.channels.size(), N = T.t.size();
     double nEffTotal = 0;
+    // AR(1) between neighbouring samples: on a sparse reference's own points
+    // the lag is one point, whatever the spacing (points far apart are read
+    // as near-independent, as they are for noise of a few ms' correlation).
     for (size_t c = 0; c < nc; ++c) {
         const double rho = std::clamp(lag1(residual(best->fit.best, T, c)), 0.0, 0.98);
         R.n_eff.push_back(std::max(10.0, static_cast<double>(N) * (1 - rho) / (1 + rho)));
@@ -650,12 +653,33 @@ double calcStructuredPart(const std::vector<double>& t, const std::vector<double
     for (size_t k = 0; k < N; ++k) c[k + 1] = c[k] + d[k];
     // Centred moving average (a running sum), shortened at the ends.
     const double dt = (t[N - 1] - t[0]) / static_cast<double>(N - 1);
-    const size_t h = static_cast<size_t>(std::max(0.0, std::round(window / dt / 2)));
+    double minStep = HUGE_VAL, maxStep = 0;
+    for (size_t k = 1; k < N; ++k) {
+        minStep = std::min(minStep, t[k] - t[k - 1]);
+        maxStep = std::max(maxStep, t[k] - t[k - 1]);
+    }
     double ss = 0;
-    for (size_t k = 0; k < N; ++k) {
-        const size_t a = k > h ? k - h : 0, e = std::min(N - 1, k + h);
-        const double m = (c[e + 1] - c[a]) / static_cast<double>(e + 1 - a);
-        ss += m * m;
+    if (maxStep <= (1 + kSparseStepExcess) * minStep) {
+        // Equal steps (the fit grid): the window as a count of samples.
+        const size_t h = static_cast<size_t>(std::max(0.0, std::round(window / dt / 2)));
+        for (size_t k = 0; k < N; ++k) {
+            const size_t a = k > h ? k - h : 0, e = std::min(N - 1, k + h);
+            const double m = (c[e + 1] - c[a]) / static_cast<double>(e + 1 - a);
+            ss += m * m;
+        }
+    } else {
+        // Irregular points (a sparse reference's own): the window in time,
+        // the samples within window / 2 of t_k (at least t_k itself), each
+        // counted once whatever its spacing: a sample mean, as the
+        // objective's, not a time integral.
+        size_t a = 0, e = 0;
+        for (size_t k = 0; k < N; ++k) {
+            while (t[k] - t[a] > window / 2 + 1e-12) ++a;
+            if (e < k) e = k;
+            while (e + 1 < N && t[e + 1] - t[k] <= window / 2 + 1e-12) ++e;
+            const double m = (c[e + 1] - c[a]) / static_cast<double>(e + 1 - a);
+            ss += m * m;
+        }
     }
     return std::sqrt(ss / static_cast<double>(N)) / scale;
 }
@@ -682,7 +706,12 @@ ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<doub
             }
         rs.phase_rms.push_back(n ? std::sqrt(ss / n) : 0);
     }
-    // Ljung-Box on residuals decimated to about 100 points, lag 10.
+    // Ljung-Box on residuals decimated to about 100 points, lag 10 (at most
+    // a quarter of the points: a sparse reference may have a few dozen).
+    // The lags count samples: on the grid h * step * output_dt; on a sparse
+    // reference's own points (T.own_points) h neighbouring points, whatever
+    // their spacing, so the test reads whether neighbouring points' misfits
+    // agree, not a correlation at a fixed time lag.
     const size_t step = std::max<size_t>(1, N / 100);
     std::vector<double> d;
     for (size_t k = 0; k < N; k += step) d.push_back(r[k]);
@@ -691,7 +720,7 @@ ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<doub
     m /= static_cast<double>(d.size());
     double den = 0;
     for (double v : d) den += (v - m) * (v - m);
-    const int H = 10;
+    const int H = static_cast<int>(std::clamp<size_t>(d.size() / 4, 1, 10));
     double q = 0;
     for (int h = 1; h <= H; ++h) {
         double num = 0;
@@ -727,7 +756,8 @@ ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<doub
         }
     }
     rs.max_xcorr_input = best_x;
-    rs.xcorr_lag_ms = best_lag * T.output_dt * 1e3;
+    // On own points the lag is in points: reported at their mean spacing.
+    rs.xcorr_lag_ms = best_lag * (T.own_points && N > 1 ? (T.t.back() - T.t.front()) / static_cast<double>(N - 1) : T.output_dt) * 1e3;
     return rs;
 }
 
@@ -914,7 +944,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     R.case_id = cs.id;
     R.variant = variant;
     R.reference_label = reference_label;
-    R.target = makeFitTarget(cs, ref_t, ref_channels);
+    R.target = makeFitTarget(cs, ref_t, ref_channels, 400, reference_label);
     R.min_change = cs.diagnosis.min_change;
     const ModelSpec nominal = cs.modelFor(variant);
     const BaseDrive drive = loadDrive(cs);  // once: every fit below runs on it
@@ -1041,6 +1071,11 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["gain"] = gain;
     j["best_model"] = r.best_id;
     j["fit_grid"] = {{"samples", r.target.t.size()}, {"dt_ms", r.target.output_dt * 1e3}, {"channels", r.target.channels}, {"n_eff", r.n_eff}};
+    if (r.target.own_points) {
+        // Only on a sparse reference (a dense one's diagnosis.json is unchanged).
+        j["fit_grid"]["on_reference_points"] = true;
+        j["fit_grid"]["reference_max_step_ms"] = r.target.ref_max_step * 1e3;
+    }
     json cands = json::array();
     std::vector<const ModelCandidate*> sorted;
     for (const auto& c : r.candidates) sorted.push_back(&c);

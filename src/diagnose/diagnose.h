@@ -90,7 +90,7 @@ struct ResidualStats {
     std::string channel, model;
     std::vector<double> phase_rms;               // per phase, channel unit (SI)
     std::vector<double> phase_edges;             // s
-    double ljung_box_q = 0, ljung_box_crit = 0;  // lag 10 on decimated residuals
+    double ljung_box_q = 0, ljung_box_crit = 0;  // lag 10 (at most a quarter of the points) on decimated residuals
     bool white = false;
     // RMS of the residual's structured part (offset and linear drift
     // removed, then a centred moving average over kStructureWindow), over
@@ -122,7 +122,11 @@ constexpr double kStructureWindow = 0.020;
 
 // RMS of r's structured part over `scale` (see ResidualStats::structured):
 // r minus its least-squares offset and slope in t, averaged over a centred
-// window of `window` s (shortened at the ends), on a uniform grid t.
+// window of `window` s (shortened at the ends). On a uniform grid t the
+// window is round(window / dt / 2) samples each side; on irregular points
+// (a sparse reference's own, steps differing by more than 1 %) it is the
+// samples within window / 2 of each point, averaged as samples (a point
+// standing alone in a gap wider than the window is its own average).
 double calcStructuredPart(const std::vector<double>& t, const std::vector<double>& r, double scale,
                           double window = kStructureWindow);
 
@@ -157,7 +161,7 @@ struct MimicCheck {
     std::vector<double> free_x;  // the recalibration that mimics it (free parameters' own units)
     int evaluations = 0;         // simulations
     long integrator_evaluations = 0;
-    bool mimicked = false;       // unexplained < kMimicThreshold
+    bool mimicked = false;  // unexplained < kMimicThreshold
 };
 constexpr double kMimicScreen = 0.3;      // above this after the quick polish: distinct, stop
 constexpr double kMimicThreshold = 0.02;  // below this: indistinguishable (2 % of the effect's change)

@@ -102,9 +102,15 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
          "td,th{border:1px solid #ccc;padding:3px 7px;font-size:0.9em}th{background:#f3f3f3}.v{font-size:1.2em;padding:8px;background:#e3f2fd}.warn{background:#fff3e0}"
          "img{width:520px;border:1px solid #ddd}</style></head><body>\n";
     h << "<h1>Diagnosis: " << esc(cs.title) << " [" << esc(r.variant) << "]</h1>\n";
-    h << "<p>Reference: " << esc(r.reference_label) << ". Fit grid: " << r.target.t.size() << " samples every "
-      << r.target.output_dt * 1e3 << " ms on " << r.target.channels.size() << " channel(s). " << r.evaluations
-      << " simulations, " << fmt::format("{:.1f}", r.wall_seconds) << " s.</p>\n";
+    h << "<p>Reference: " << esc(r.reference_label) << ". ";
+    if (r.target.own_points)
+        h << "Fitted at the reference's own " << r.target.t.size() << " points (sparse: largest step "
+          << fmt::format("{:.1f}", r.target.ref_max_step * 1e3) << " ms), the model simulated every "
+          << r.target.output_dt * 1e3 << " ms and read there,";
+    else
+        h << "Fit grid: " << r.target.t.size() << " samples every " << r.target.output_dt * 1e3 << " ms";
+    h << " on " << r.target.channels.size() << " channel(s). " << r.evaluations << " simulations, "
+      << fmt::format("{:.1f}", r.wall_seconds) << " s.</p>\n";
     if (!r.steps.empty()) {
         h << "<details><summary>Where the time went (simulations and wall time per step)</summary><table><tr><th>step</th><th>simulations</th><th>derivative evaluations</th><th>wall s</th></tr>";
         for (const auto& st : r.steps)

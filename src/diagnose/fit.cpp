@@ -4,6 +4,7 @@
 #include <nlopt.hpp>
 
 #include <Eigen/Dense>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -21,15 +22,31 @@ namespace neckval {
 
 FitTarget makeFitTarget(const CaseSpec& cs, const std::vector<double>& ref_t,
                         const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,
-                        double max_points) {
+                        double max_points, const std::string& source) {
     FitTarget t;
     const double T = cs.scoring.t_end - cs.scoring.t_start;
     // A multiple of the case's output step, at most max_points samples.
     const double step = std::max(1.0, std::ceil(T / max_points / cs.sim.output_dt));
     t.output_dt = cs.sim.output_dt * step;
     const double t0 = std::max(cs.scoring.t_start, ref_t.front()), t1 = std::min(cs.scoring.t_end, ref_t.back());
-    for (long k = static_cast<long>(std::ceil(t0 / t.output_dt - 1e-9)); k * t.output_dt <= t1 + 1e-12; ++k)
-        t.t.push_back(static_cast<double>(k) * t.output_dt);
+    // The reference's points inside the interval, and its largest step there.
+    std::vector<size_t> inside;
+    for (size_t k = 0; k < ref_t.size(); ++k)
+        if (ref_t[k] >= t0 - 1e-12 && ref_t[k] <= t1 + 1e-12) inside.push_back(k);
+    for (size_t i = 1; i < inside.size(); ++i) t.ref_max_step = std::max(t.ref_max_step, ref_t[inside[i]] - ref_t[inside[i - 1]]);
+    t.own_points = t.ref_max_step > (1 + kSparseStepExcess) * t.output_dt;
+    if (t.own_points) {
+        if (inside.size() < kMinReferencePoints)
+            throw std::invalid_argument(fmt::format(
+                "{}: reference time: {} point(s) inside the fit interval [{:g}, {:g}] ms (a sparse reference, largest "
+                "step {:g} ms against the {:g} ms fit grid, is compared at its own points); expected at least {}",
+                source.empty() ? cs.path : source, inside.size(), t0 * 1e3, t1 * 1e3, t.ref_max_step * 1e3,
+                t.output_dt * 1e3, kMinReferencePoints));
+        for (size_t k : inside) t.t.push_back(ref_t[k]);
+    } else {
+        for (long k = static_cast<long>(std::ceil(t0 / t.output_dt - 1e-9)); k * t.output_dt <= t1 + 1e-12; ++k)
+            t.t.push_back(static_cast<double>(k) * t.output_dt);
+    }
     for (const auto& ch : cs.channels) {
         if (!ch.compare) continue;
         const std::vector<double>* v = nullptr;
@@ -37,7 +54,12 @@ FitTarget makeFitTarget(const CaseSpec& cs, const std::vector<double>& ref_t,
             if (rc.first == ch.name) v = &rc.second;
         if (!v) throw std::invalid_argument("reference has no column for compared channel '" + ch.name + "'");
         t.channels.push_back(ch.name);
-        t.ref.push_back(interpLinear(ref_t, *v, t.t));
+        if (t.own_points) {
+            t.ref.emplace_back();
+            for (size_t k : inside) t.ref.back().push_back((*v)[k]);
+        } else {
+            t.ref.push_back(interpLinear(ref_t, *v, t.t));
+        }
         double ss = 0;
         for (double y : t.ref.back()) ss += y * y;
         const double rms = std::sqrt(ss / static_cast<double>(t.t.size()));
@@ -46,6 +68,32 @@ FitTarget makeFitTarget(const CaseSpec& cs, const std::vector<double>& ref_t,
     }
     if (t.channels.empty()) throw std::invalid_argument(cs.path + ": no compared channel to fit");
     return t;
+}
+
+Evaluation scoreOnTarget(const FitTarget& T, const std::vector<double>& sim_t,
+                         const std::vector<std::vector<double>>& sim_values, double time_shift) {
+    Evaluation e;
+    e.sim.resize(sim_values.size());
+    e.rss.assign(sim_values.size(), 0.0);
+    e.objective = 0;
+    double wsum = 0;
+    for (size_t k = 0; k < T.t.size(); ++k) wsum += T.sample_weight.empty() ? 1.0 : T.sample_weight[k];
+    for (size_t c = 0; c < sim_values.size(); ++c) {
+        const auto& v = sim_values[c];
+        e.sim[c].resize(T.t.size());
+        for (size_t k = 0; k < T.t.size(); ++k) {
+            // At t - shift, held at the ends: the dense simulated series read
+            // at the target's samples (the grid, or a sparse reference's own points).
+            const double y = interpLinearAt(sim_t, v, T.t[k] - time_shift);
+            e.sim[c][k] = y;
+            const double r = (y - T.ref[c][k]) / T.scale[c];
+            e.rss[c] += (T.sample_weight.empty() ? 1.0 : T.sample_weight[k]) * r * r;
+        }
+        e.objective += T.weight[c] * e.rss[c] / wsum;
+    }
+    e.ok = std::isfinite(e.objective);
+    if (!e.ok) e.objective = 1e6;
+    return e;
 }
 
 FitProblem::FitProblem(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, TrialSpec trial)
@@ -119,26 +167,11 @@ Evaluation FitProblem::evaluate(const std::vector<double>& x) const {
         const Series s = simulate(model, settings_, chans, &stats);
         integrator_evals_ += stats.evaluations;
         simulated_s_ += settings_.t_end;
-        e.sim.resize(chans.size());
-        e.rss.assign(chans.size(), 0.0);
-        e.objective = 0;
-        double wsum = 0;
-        for (size_t k = 0; k < target_.t.size(); ++k) wsum += target_.sample_weight.empty() ? 1.0 : target_.sample_weight[k];
-        for (size_t c = 0; c < chans.size(); ++c) {
-            const auto& v = filter_.cfc > 0 ? filterCfc(s.channels[c].values, filter_.dt, filter_.cfc, filter_.filter)
-                                            : s.channels[c].values;
-            e.sim[c].resize(target_.t.size());
-            for (size_t k = 0; k < target_.t.size(); ++k) {
-                // At t - shift, held at the ends.
-                const double y = interpLinearAt(s.t, v, target_.t[k] - em.time_shift);
-                e.sim[c][k] = y;
-                const double r = (y - target_.ref[c][k]) / target_.scale[c];
-                e.rss[c] += (target_.sample_weight.empty() ? 1.0 : target_.sample_weight[k]) * r * r;
-            }
-            e.objective += target_.weight[c] * e.rss[c] / wsum;
-        }
-        e.ok = std::isfinite(e.objective);
-        if (!e.ok) e.objective = 1e6;
+        std::vector<std::vector<double>> values;
+        for (size_t c = 0; c < chans.size(); ++c)
+            values.push_back(filter_.cfc > 0 ? filterCfc(s.channels[c].values, filter_.dt, filter_.cfc, filter_.filter)
+                                             : s.channels[c].values);
+        e = scoreOnTarget(target_, s.t, values, em.time_shift);
     } catch (const std::exception& ex) {
         e.ok = false;
         e.failure = ex.what();

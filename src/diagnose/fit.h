@@ -4,8 +4,24 @@
 // Jacobian of the weighted residuals.
 //
 // Objective: J = sum_c w_c mean_k ((sim_c - ref_c) / s_c)^2 over the compared
-// channels c on the fitting grid, s_c the RMS of the reference channel (so
-// channels in different units count alike). A failed integration is a
+// channels c on the target's samples k, s_c the RMS of the reference channel
+// over those samples (so channels in different units count alike).
+//
+// Which samples (makeFitTarget): normally the fit grid, k * output_dt over
+// the scoring interval (at most max_points), the reference interpolated
+// linearly onto it. A reference that is coarser than that grid anywhere in
+// the interval (its largest step between points there exceeds the grid step
+// by more than 1 %: a digitised curve, a few irregular points) is compared
+// at its own points instead, unchanged, and the model (simulated on the
+// dense grid step, so interpolating it is accurate) is interpolated there:
+// linear chords between sparse reference points cut the curve's peaks, and
+// the fit would read the chords' error as misfit (issue 15: 66 points 3 ms
+// apart left a structured part of 5.4 % on an effect-free draw). The
+// reference has one time column for all its channels (the CSV reader
+// rejects empty and NaN cells), so the channels share those points. Such a
+// reference needs at least kMinReferencePoints points inside the interval.
+// Every dense reference measured here (BioSID 0.1 ms, Kang 0.1 ms, NBDL
+// 0.5 ms on a 0.5 ms grid) keeps the grid, unchanged. A failed integration is a
 // penalised trial (J = 1e6), never a crash.
 // Parameters are searched in [0, 1] per coordinate (linear or log map to
 // their bounds), which makes CMA-ES's isotropic start sensible.
@@ -24,19 +40,32 @@
 
 namespace neckval {
 
-// The reference on the fitting grid (SI), compared channels only.
+// The reference on the fitting grid or its own points (SI), compared channels only.
 struct FitTarget {
-    std::vector<double> t;
+    std::vector<double> t;  // the samples: the grid, or the reference's own points (own_points)
     std::vector<std::string> channels;
     std::vector<std::vector<double>> ref;
     std::vector<double> scale, weight;  // per channel
     std::vector<double> sample_weight;  // per sample (empty: all 1), e.g. a time window
-    double output_dt = 0;               // grid step; the grid is k * output_dt
+    double output_dt = 0;               // grid step; the grid is k * output_dt (own_points: the simulation's step)
+    // t is the reference's own (sparse, possibly irregular) points, not the
+    // grid: sample indices are not equally spaced in time (lag-based tests
+    // read neighbouring points, whatever their spacing).
+    bool own_points = false;
+    double ref_max_step = 0;  // own_points: the reference's largest step inside the interval [s]
 };
+// The fewest reference points a sparse reference may have inside the fit
+// interval: an offset and a slope (removed before the structure test), the
+// fitted parameters and Ljung-Box's lags need samples beyond them.
+constexpr size_t kMinReferencePoints = 5;
+// The relative excess of the reference's largest step over the grid step
+// above which it is compared at its own points (1 %: equal steps, read from
+// a file in ms, stay on the grid).
+constexpr double kSparseStepExcess = 0.01;
 // From a Series-like reference (channel name -> values on its own time).
 FitTarget makeFitTarget(const CaseSpec& cs, const std::vector<double>& ref_t,
                         const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,
-                        double max_points = 400);
+                        double max_points = 400, const std::string& source = "");  // source: the reference's file, for errors
 
 // One trial model: a base model, free parameters on it, an effect on top.
 struct TrialSpec {
@@ -54,6 +83,13 @@ struct Evaluation {
     std::vector<std::vector<double>> sim;  // per channel on the target grid
     std::vector<double> rss;               // per channel, normalised by s_c^2
 };
+
+// The objective on T's samples for a model series on its own (dense) time
+// sim_t, one row of values per T channel (filtered as the reference was),
+// each read at t - time_shift by linear interpolation (held at the ends).
+// FitProblem::evaluate is this on each trial's simulation.
+Evaluation scoreOnTarget(const FitTarget& T, const std::vector<double>& sim_t,
+                         const std::vector<std::vector<double>>& sim_values, double time_shift = 0);
 
 // What fit() minimises: the trial's parameters, searched in [0, 1] each,
 // an objective, and the residual rows behind it, sqrt(w_k) (sim - ref) / s_c

@@ -10,6 +10,8 @@ neckval_add_test(test_hidden_base_rotation test_hidden_base_rotation.cpp LIBS ne
 neckval_add_test(test_diagnosis_page test_diagnosis_page.cpp LIBS neckval_diagnose)
 neckval_add_test(test_verdict test_verdict.cpp LIBS neckval_diagnose)
 neckval_add_test(test_check_case test_check_case.cpp LIBS neckval_diagnose)
+# Issue 15: a sparse reference compared at its own points (closed form: a half-sine).
+neckval_add_test(test_fit_points test_fit_points.cpp LIBS neckval_diagnose)
 # Issue 15: the independent truth generator and a 2-draw CI subset of
 # bench/truth_bench (a fixed seed; NECKVAL_TRUTH_SEED tries another); about 2 diagnoses.
 neckval_add_test(test_truth_draws test_truth_draws.cpp LIBS neckval_truth_trial PROPERTIES LABELS truth TIMEOUT 900)
