@@ -101,6 +101,10 @@ FitProblem::FitProblem(const CaseSpec& cs, const FitTarget& target, const BaseDr
     settings_ = cs.sim;
     settings_.output_dt = target.output_dt;
     settings_.t_end = std::min(cs.sim.t_end, target.t.back() + 1e-12);
+    // A sparse reference's last point falls between output samples: simulate
+    // to the next one, so that the model is interpolated there, not held.
+    if (target.own_points)
+        settings_.t_end = std::min(cs.sim.t_end, std::ceil(target.t.back() / target.output_dt - 1e-9) * target.output_dt + 1e-12);
     // Fitting needs the response to well below the noise; 1e-5 is enough
     // against 30 dB (3 %) and makes each trial several times cheaper.
     settings_.accuracy = std::max(cs.sim.accuracy, 1e-5);
