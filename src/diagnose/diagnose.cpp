@@ -384,21 +384,19 @@ void DiagnosisContext::fitPairs(const ModelCandidate& rec, std::vector<ModelCand
             alongside[q - nPairs]();
             return;
         }
-        {
-            const ModelCandidate& first = eff[order[0]];
-            const ModelCandidate& second = eff[order[q + 1]];
-            const std::string id = first.id + "+" + second.id;
-            const auto params = findEffectParams(id, cs, nominal, nullptr);
-            FitProblem p(cs, T, drive, {id, freeParams, params, nominal});
-            std::vector<double> x0 = first.fit.x;  // free + first effect
-            x0.insert(x0.end(), second.fit.x.begin() + static_cast<long>(freeParams.size()), second.fit.x.end());
-            ModelCandidate c = polishCandidate(id, p, x0, (o.quick ? 40 : 60) + 25 * static_cast<int>(p.trial().size()));
-            // a discrete switch in the pair (base_rotation) still counts as one, as it does alone
-            c.k = static_cast<int>(p.trial().size()) + (first.k - static_cast<int>(first.fit.x.size())) +
-                  (second.k - static_cast<int>(second.fit.x.size()));
-            pairs[q] = c;
-            say("pair " + id + " fitted");
-        }
+        const ModelCandidate& first = eff[order[0]];
+        const ModelCandidate& second = eff[order[q + 1]];
+        const std::string id = first.id + "+" + second.id;
+        const auto params = findEffectParams(id, cs, nominal, nullptr);
+        FitProblem p(cs, T, drive, {id, freeParams, params, nominal});
+        std::vector<double> x0 = first.fit.x;  // free + first effect
+        x0.insert(x0.end(), second.fit.x.begin() + static_cast<long>(freeParams.size()), second.fit.x.end());
+        ModelCandidate c = polishCandidate(id, p, x0, (o.quick ? 40 : 60) + 25 * static_cast<int>(p.trial().size()));
+        // a discrete switch in the pair (base_rotation) still counts as one, as it does alone
+        c.k = static_cast<int>(p.trial().size()) + (first.k - static_cast<int>(first.fit.x.size())) +
+              (second.k - static_cast<int>(second.fit.x.size()));
+        pairs[q] = c;
+        say("pair " + id + " fitted");
     });
     for (auto& c : pairs) eff.push_back(c);
 }
@@ -839,30 +837,28 @@ void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, cons
 
 namespace {
 
-// Step 6b: the free parameters re-estimated on each sliding window, a
-// constancy test and a breakpoint estimate.
-// Step 6b, window w of o.windows (R.windows sized by the caller; mu guards R's cost).
+// Step 6b: the free parameters re-estimated on sliding window w of
+// o.windows (R.windows sized by the caller; mu guards R's cost), then a
+// constancy test and a breakpoint estimate (testWindowConstancy).
 void DiagnosisContext::fitWindow(size_t w, const std::vector<double>& freeU, DiagnosisResult& R, std::mutex& mu) const {
     const size_t N = T.t.size();
-    {
-        const double a = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w) / o.windows;
-        const double b = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w + 1) / o.windows;
-        // Only the window's samples count (the simulation still runs from 0).
-        FitTarget tw = T;
-        tw.sample_weight.assign(N, 0.0);
-        for (size_t k = 0; k < N; ++k)
-            if (T.t[k] >= a - 1e-12 && T.t[k] <= b + 1e-12) tw.sample_weight[k] = 1.0;
-        FitProblem p(cs, tw, drive, {"", freeParams, {}, nominal});
-        FitOptions fo;
-        fo.polish_evals = o.quick ? 30 : 60;
-        fo.starts = {freeU};
-        const FitResult fr = fit(p, fo);
-        // Not inflated by N / N_eff: that comes from the best model's residuals, and
-        // a misfit the windows are there to expose would widen them until it hides.
-        R.windows[w] = {a, b, fr.x, fr.se};
-        std::lock_guard<std::mutex> l(mu);
-        addCost(R, fr.evaluations, fr.integrator_evaluations, fr.simulated_seconds);
-    }
+    const double a = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w) / o.windows;
+    const double b = T.t.front() + (T.t.back() - T.t.front()) * static_cast<double>(w + 1) / o.windows;
+    // Only the window's samples count (the simulation still runs from 0).
+    FitTarget tw = T;
+    tw.sample_weight.assign(N, 0.0);
+    for (size_t k = 0; k < N; ++k)
+        if (T.t[k] >= a - 1e-12 && T.t[k] <= b + 1e-12) tw.sample_weight[k] = 1.0;
+    FitProblem p(cs, tw, drive, {"", freeParams, {}, nominal});
+    FitOptions fo;
+    fo.polish_evals = o.quick ? 30 : 60;
+    fo.starts = {freeU};
+    const FitResult fr = fit(p, fo);
+    // Not inflated by N / N_eff: that comes from the best model's residuals, and
+    // a misfit the windows are there to expose would widen them until it hides.
+    R.windows[w] = {a, b, fr.x, fr.se};
+    std::lock_guard<std::mutex> l(mu);
+    addCost(R, fr.evaluations, fr.integrator_evaluations, fr.simulated_seconds);
 }
 
 void DiagnosisContext::testWindowConstancy(DiagnosisResult& R) const {
