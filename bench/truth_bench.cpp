@@ -1,6 +1,6 @@
 // neckval_truth_bench [--draws N] [--first I] [--seed S] [--jobs J] [--noise white,lab,digitised]
 //                     [--path independent,synthesize] [--mechanisms a,b,...] [--out FILE.jsonl] [--full]
-//                     [--no-held-out]
+//                     [--no-held-out] [--case biosid|vdt-l7]
 // Issue 15 part 5: hidden-effect truths on BioSID from the independent path
 // (tests/common/truth: seed 003's equations by their own RK4, each
 // mechanism from its physical definition) and, for contrast, from the old
@@ -19,6 +19,10 @@
 // the seed only, so --first splits a run and --jobs changes nothing but
 // the time. Rerun one draw: --first I --draws 1 (same --seed, --noise and
 // --mechanisms). Not a CI test (minutes per draw on a loaded machine).
+// --case vdt-l7: the truths are VDT L7's (tests/common/truth/vdt_truth.h:
+// hand-derived torso-neck-head equations by their own RK4, diagnosed on
+// the default viscoelastic variant with head_accel_z compared), drawn from
+// listVdtMechanisms; the same summaries.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -37,6 +41,7 @@
 #include "io/spec_io.h"
 #include "truth/biosid_truth.h"
 #include "truth/trial.h"
+#include "truth/vdt_truth.h"
 
 using namespace neckval;
 using namespace neckval::truth;
@@ -55,10 +60,10 @@ std::vector<std::string> split(const std::string& s) {
 
 // Twice the effect-free and parameter-only draws per cycle: the false-alarm
 // rate needs them.
-std::vector<std::string> defaultMechanisms() {
+std::vector<std::string> defaultMechanisms(bool vdt) {
     std::vector<std::string> m;
     for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
-        for (const auto& id : listMechanisms(k)) {
+        for (const auto& id : vdt ? listVdtMechanisms(k) : listMechanisms(k)) {
             m.push_back(id);
             if (std::string(k) == "none" || std::string(k) == "parameter_only") m.push_back(id);
         }
@@ -172,8 +177,8 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
 int main(int argc, char** argv) {
     int draws = 16, first = 0, jobs = 1;
     unsigned long seed = 1;
-    std::vector<std::string> noises = {"lab"}, paths = {"independent"}, mechs = defaultMechanisms();
-    std::string out;
+    std::vector<std::string> noises = {"lab"}, paths = {"independent"}, mechs;
+    std::string out, caseName = "biosid";
     bool full = false, heldOut = true;
     try {
         for (int i = 1; i < argc; ++i) {
@@ -192,20 +197,24 @@ int main(int argc, char** argv) {
             else if (a == "--out") out = next();
             else if (a == "--full") full = true;
             else if (a == "--no-held-out") heldOut = false;
+            else if (a == "--case") caseName = next();
             else throw std::invalid_argument("unknown option " + a + " (see the head of bench/truth_bench.cpp)");
         }
+        if (caseName != "biosid" && caseName != "vdt-l7") throw std::invalid_argument("--case is biosid or vdt-l7");
+        if (mechs.empty()) mechs = defaultMechanisms(caseName == "vdt-l7");
         if (noises.empty() || mechs.empty() || paths.empty()) throw std::invalid_argument("empty --noise, --path or --mechanisms");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "neckval_truth_bench: error: %s\n", e.what());
         return 2;
     }
-    const CaseSpec biosid = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
-    std::printf("truth bench: seed %lu, draws %d from %d, noise {", seed, draws, first);
+    const bool vdt = caseName == "vdt-l7";
+    const CaseSpec theCase = loadCase(std::string(NECKVAL_SOURCE_DIR) + (vdt ? "/cases/vdt-10gz-l7" : "/cases/biosid-lateral-hnp"));
+    std::printf("truth bench: case %s, seed %lu, draws %d from %d, noise {", theCase.id.c_str(), seed, draws, first);
     for (const auto& n : noises) std::printf(" %s", n.c_str());
     std::printf(" }, paths {");
     for (const auto& p : paths) std::printf(" %s", p.c_str());
     std::printf(" }, %s budget, %d job(s)\n", full ? "full" : "quick", jobs);
-    std::printf("rerun one draw: build/bench/neckval_truth_bench --seed %lu --first I --draws 1 --noise ... --path ...\n", seed);
+    std::printf("rerun one draw: build/bench/neckval_truth_bench --case %s --seed %lu --first I --draws 1 --noise ... --path ...\n", caseName.c_str(), seed);
 
     // Every (draw, path) pair, run on `jobs` threads, stored by index.
     struct Job {
@@ -231,7 +240,7 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
         for (size_t k; (k = next++) < todo.size();) {
             try {
-                res[k] = runTrial(biosid, todo[k].rq);
+                res[k] = vdt ? runVdtTrial(theCase, todo[k].rq) : runTrial(theCase, todo[k].rq);
             } catch (const std::exception& e) {
                 errors[k] = e.what();
             }

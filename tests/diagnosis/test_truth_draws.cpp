@@ -28,6 +28,8 @@
 #include "truth/draw.h"
 #include "truth/measure.h"
 #include "truth/trial.h"
+#include "truth/util.h"
+#include "truth/vdt_truth.h"
 
 namespace neckval::truth {
 namespace {
@@ -37,17 +39,6 @@ constexpr double kDeg = M_PI / 180.0;
 const CaseSpec& biosid() {
     static const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
     return cs;
-}
-
-double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
-    double m = 0;
-    for (size_t k = 0; k < std::min(a.size(), b.size()); ++k) m = std::max(m, std::abs(a[k] - b[k]));
-    return m;
-}
-double peakAbs(const std::vector<double>& a) {
-    double m = 0;
-    for (double v : a) m = std::max(m, std::abs(v));
-    return m;
 }
 
 // Where the two paths mean the same physics they must agree (else a wrong
@@ -176,6 +167,36 @@ TEST(TruthDraws, FixedSeedSubset) {
         if (o.kind == "none" || o.kind == "parameter_only") {
             EXPECT_FALSE(o.named) << o.verdict;
         }
+    }
+}
+
+// One VDT L7 draw from the same seed (tests/common/truth/vdt_truth.h: the
+// hand-derived torso-neck-head equations by their own RK4; about 10 s):
+// mechanism seed % 11 of listVdtMechanisms' kinds in turn (seed 94718: 8,
+// dry friction on the slip, out of the catalog), the lab noise model. The
+// same two rare-event assertions as above; whether the verdict is right is
+// printed (bench/README.md has the measured rates).
+TEST(TruthDraws, VdtL7FixedSeedDraw) {
+    const char* env = std::getenv("NECKVAL_TRUTH_SEED");
+    const unsigned long seed = env ? std::strtoul(env, nullptr, 10) : 94718ul;
+    std::vector<std::string> all;
+    for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
+        for (const auto& id : listVdtMechanisms(k)) all.push_back(id);
+    static const CaseSpec l7 = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-l7");
+    TrialRequest rq;
+    rq.index = 0;
+    rq.seed = seed;
+    rq.mechanism = all[seed % all.size()];
+    rq.noise = "lab";
+    std::printf("VDT L7 truth seed %lu; rerun: build/bench/neckval_truth_bench --case vdt-l7 --seed %lu --draws 1 --mechanisms %s\n",
+                seed, seed, rq.mechanism.c_str());
+    const TrialOutcome o = runVdtTrial(l7, rq);
+    SCOPED_TRACE("seed " + std::to_string(seed) + ": " + o.truth.dump());
+    std::printf("  %s (RMS change %.1f %%) -> %s (confidence %.3f) %s\n", rq.mechanism.c_str(), 100 * o.rms_change,
+                o.verdict.c_str(), o.confidence, o.right ? "right" : "WRONG");
+    EXPECT_FALSE(o.wrong_confident) << "a wrong effect named with confidence " << o.confidence;
+    if (o.kind == "none" || o.kind == "parameter_only") {
+        EXPECT_FALSE(o.named) << o.verdict;
     }
 }
 

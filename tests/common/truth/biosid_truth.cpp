@@ -6,6 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "truth/util.h"
+
 namespace neckval::truth {
 namespace {
 
@@ -174,15 +176,6 @@ Trace solve(const BaseDrive& drive, const Setup& S, double h, double tEnd, int o
         if ((k + 1) % outEvery == 0) record((k + 1) * h);
     }
     return out;
-}
-
-double interpHeld(const std::vector<double>& t, const std::vector<double>& y, double x) {
-    if (x <= t.front()) return y.front();
-    if (x >= t.back()) return y.back();
-    const auto it = std::upper_bound(t.begin(), t.end(), x);
-    const size_t i = static_cast<size_t>(it - t.begin());
-    const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
-    return y[i - 1] + w * (y[i] - y[i - 1]);
 }
 
 }  // namespace

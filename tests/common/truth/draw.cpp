@@ -4,17 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "truth/util.h"
+
 namespace neckval::truth {
 namespace {
-
-double uni(std::mt19937_64& g, double a, double b) { return a + (b - a) * std::uniform_real_distribution<double>(0, 1)(g); }
-double logUni(std::mt19937_64& g, double a, double b) { return a * std::pow(b / a, uni(g, 0, 1)); }
-
-double peakAbs(const std::vector<double>& y) {
-    double p = 0;
-    for (double v : y) p = std::max(p, std::abs(v));
-    return p;
-}
 
 // How each truth differs from what the diagnosis fits (Simbody, rk-merson
 // at accuracy 1e-5, the nine_parameter law, the catalog's effect edits).

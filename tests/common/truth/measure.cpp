@@ -5,20 +5,10 @@
 #include <stdexcept>
 
 #include "signal/cfc.h"
+#include "truth/util.h"
 
 namespace neckval::truth {
 namespace {
-
-double uni(std::mt19937_64& g, double a, double b) { return a + (b - a) * std::uniform_real_distribution<double>(0, 1)(g); }
-double logUni(std::mt19937_64& g, double a, double b) { return a * std::pow(b / a, uni(g, 0, 1)); }
-
-double interp(const std::vector<double>& t, const std::vector<double>& y, double x) {
-    if (x <= t.front()) return y.front();
-    if (x >= t.back()) return y.back();
-    const size_t i = static_cast<size_t>(std::upper_bound(t.begin(), t.end(), x) - t.begin());
-    const double w = (x - t[i - 1]) / (t[i] - t[i - 1]);
-    return y[i - 1] + w * (y[i] - y[i - 1]);
-}
 
 double rms(const std::vector<double>& y) {
     double ss = 0;
@@ -75,7 +65,7 @@ Reference measure(const std::vector<double>& t, const std::vector<std::pair<std:
         std::vector<double> y(t.size());
         for (size_t k = 0; k < t.size(); ++k) {
             if (k > 0) x = phi * x + sigma * std::sqrt(1 - phi * phi) * N01(g);
-            y[k] = interp(t, y0, tj[k]) + off + dr * (t[k] - t.front()) / T + (n.points > 0 ? 0 : x);
+            y[k] = interpHeld(t, y0, tj[k]) + off + dr * (t[k] - t.front()) / T + (n.points > 0 ? 0 : x);
         }
         if (n.cfc > 0) y = filterCfc(y, dt, n.cfc);
         out.channels.push_back({name, y});
@@ -88,7 +78,7 @@ Reference measure(const std::vector<double>& t, const std::vector<std::pair<std:
         for (auto& [name, y] : out.channels) {
             const double sigma = n.snr_db > 0 ? rms(y) * std::pow(10.0, -n.snr_db / 20) : 0;
             std::vector<double> yd;
-            for (double x : ts) yd.push_back(interp(t, y, x) + sigma * N01(g));
+            for (double x : ts) yd.push_back(interpHeld(t, y, x) + sigma * N01(g));
             y = yd;
         }
         out.t = ts;

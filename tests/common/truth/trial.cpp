@@ -11,6 +11,7 @@
 #include "diagnose/fit.h"
 #include "io/spec_io.h"
 #include "truth/draw.h"
+#include "truth/vdt_truth.h"
 
 namespace neckval::truth {
 namespace {
@@ -23,6 +24,78 @@ void setVerdict(TrialOutcome& o, const std::string& verdict, double confidence) 
     o.named = namesEffect(verdict);
     o.right = isRight(o.kind, o.expected, verdict, confidence);
     o.wrong_confident = o.named && verdict != o.expected && confidence >= 0.95;
+}
+
+// The verdict, its BIC-only and Ljung-Box-only readings, and the expected
+// effect's size and onset errors, from one diagnosis of a drawn truth.
+void scoreDiagnosis(TrialOutcome& o, const DiagnosisResult& r, const CaseSpec& cs, const Mechanism& mech) {
+    o.ambiguous_with = r.ambiguous_with;
+    setVerdict(o, r.verdict, r.confidence);
+    const bool checked = !r.held_out.verdict_before.empty();
+    o.verdict_bic = checked ? r.held_out.verdict_before : r.verdict;
+    o.confidence_bic = checked ? r.held_out.confidence_before : r.confidence;
+    // The old rule differs only where the size gate kept "none" (its confidence then was 0).
+    const bool gated = r.verdict_whiteness_only == "unexplained" && r.verdict != "unexplained";
+    o.verdict_whiteness = gated ? "unexplained" : r.verdict;
+    o.confidence_whiteness = gated ? 0 : r.confidence;
+    if (o.kind == "in_catalog") {
+        const ModelSpec base = cs.modelFor(cs.default_variant);
+        const auto ps = findEffectParams(o.expected, cs, base, nullptr);
+        for (const auto& c : r.candidates) {
+            if (c.id != o.expected) continue;
+            for (size_t k = 0; k < c.fit.names.size(); ++k)
+                for (const auto& p : ps) {
+                    if (p.name != c.fit.names[k]) continue;
+                    double hidden = NAN;
+                    for (const auto& [n, v] : mech.params)
+                        if (n == p.name) hidden = v;
+                    if (std::isnan(hidden) || mech.id != o.expected) continue;  // another law form: no size to compare
+                    if (p.name == "t0") o.onset_error_ms = std::abs(c.fit.x[k] - hidden);
+                    else if (!std::isnan(p.none) && std::isnan(o.size_error)) o.size_error = calcSizeError(p, c.fit.x[k], hidden);
+                }
+        }
+    }
+    o.truth["verdict"] = {{"id", o.verdict}, {"confidence", o.confidence}, {"ambiguous_with", o.ambiguous_with}, {"bic_only", {{"id", o.verdict_bic}, {"confidence", o.confidence_bic}}}, {"whiteness_only", {{"id", o.verdict_whiteness}, {"confidence", o.confidence_whiteness}}}, {"right", o.right}};  // no wall time: the file is deterministic
+}
+
+// Diagnoses a measured reference blind on the case's default variant, told
+// the reference's filter as a case declares it; the wall time goes to o.
+// A failing draw is read from its whole diagnosis (every candidate's fit
+// and BIC): NECKVAL_TRUTH_DUMP=DIR writes it as DIR/<tag>SEED_INDEX.json.
+DiagnosisResult diagnoseBlind(const CaseSpec& c, const Reference& ref, const NoiseModel& noise, const TrialRequest& rq,
+                              const std::string& tag, TrialOutcome& o) {
+    CaseSpec cs = c;
+    cs.scoring.cfc = noise.cfc;
+    DiagnoseOptions opt;
+    opt.jobs = 1;
+    opt.quick = rq.quick;
+    opt.windows = 0;
+    opt.held_out = rq.held_out;
+    const auto t0 = std::chrono::steady_clock::now();
+    DiagnosisResult r = diagnose(cs, cs.default_variant, ref.t, ref.channels, "truth", opt);
+    o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (const char* dir = std::getenv("NECKVAL_TRUTH_DUMP"))
+        std::ofstream(std::string(dir) + "/" + tag + std::to_string(rq.seed) + "_" + std::to_string(rq.index) + ".json")
+            << toJson(r, cs).dump(1) << "\n";
+    return r;
+}
+
+// The catalog's effect m.id with m's parameters on the case's default
+// variant through FitProblem::simulateFull (every channel, SI).
+Series simulateCatalogSeries(const CaseSpec& cs, const BaseDrive& drive, const Mechanism& m) {
+    const ModelSpec base = cs.modelFor(cs.default_variant);
+    const std::string effect = m.id == "none" ? "" : m.id;
+    std::vector<EffectParam> params;
+    std::vector<double> values;
+    if (!effect.empty()) {
+        params = findEffectParams(effect, cs, base, nullptr);
+        for (const auto& p : params) values.push_back(m.param(p.name));
+    }
+    FitTarget grid;
+    grid.output_dt = cs.sim.output_dt;
+    grid.t = {cs.sim.t_end};
+    FitProblem p(cs, grid, drive, {effect, {}, params, base});
+    return p.simulateFull(values);
 }
 
 }  // namespace
@@ -40,19 +113,7 @@ TrialOutcome asWhitenessOnly(const TrialOutcome& o) {
 }
 
 Trace simulateCatalog(const CaseSpec& cs, const BaseDrive& drive, const Mechanism& m) {
-    const ModelSpec base = cs.modelFor(cs.default_variant);
-    const std::string effect = m.id == "none" ? "" : m.id;
-    std::vector<EffectParam> params;
-    std::vector<double> values;
-    if (!effect.empty()) {
-        params = findEffectParams(effect, cs, base, nullptr);
-        for (const auto& p : params) values.push_back(m.param(p.name));
-    }
-    FitTarget grid;
-    grid.output_dt = cs.sim.output_dt;
-    grid.t = {cs.sim.t_end};
-    FitProblem p(cs, grid, drive, {effect, {}, params, base});
-    const Series s = p.simulateFull(values);
+    const Series s = simulateCatalogSeries(cs, drive, m);
     return {s.t, s.get("hp_rotation").values, s.get("hn_moment").values};
 }
 
@@ -89,48 +150,53 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq) {
     }
     const Reference ref = measure(clean.t, {{"hp_rotation", clean.hp}, {"hn_moment", clean.hn}}, noise, g);
 
-    CaseSpec cs = biosid;
-    cs.scoring.cfc = noise.cfc;  // the reference's filter, as a case declares it
-    DiagnoseOptions opt;
-    opt.jobs = 1;
-    opt.quick = rq.quick;
-    opt.windows = 0;
-    opt.held_out = rq.held_out;
-    const auto t0 = std::chrono::steady_clock::now();
-    const DiagnosisResult r = diagnose(cs, cs.default_variant, ref.t, ref.channels, "truth", opt);
-    o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // A failing draw is read from its whole diagnosis (every candidate's fit
-    // and BIC): NECKVAL_TRUTH_DUMP=DIR writes it as DIR/truth_SEED_INDEX.json.
-    if (const char* dir = std::getenv("NECKVAL_TRUTH_DUMP"))
-        std::ofstream(std::string(dir) + "/truth_" + std::to_string(rq.seed) + "_" + std::to_string(rq.index) + ".json")
-            << toJson(r, cs).dump(1) << "\n";
-    o.ambiguous_with = r.ambiguous_with;
-    setVerdict(o, r.verdict, r.confidence);
-    const bool checked = !r.held_out.verdict_before.empty();
-    o.verdict_bic = checked ? r.held_out.verdict_before : r.verdict;
-    o.confidence_bic = checked ? r.held_out.confidence_before : r.confidence;
-    // The old rule differs only where the size gate kept "none" (its confidence then was 0).
-    const bool gated = r.verdict_whiteness_only == "unexplained" && r.verdict != "unexplained";
-    o.verdict_whiteness = gated ? "unexplained" : r.verdict;
-    o.confidence_whiteness = gated ? 0 : r.confidence;
-    if (o.kind == "in_catalog") {
-        const ModelSpec base = cs.modelFor(cs.default_variant);
-        const auto ps = findEffectParams(o.expected, cs, base, nullptr);
-        for (const auto& c : r.candidates) {
-            if (c.id != o.expected) continue;
-            for (size_t k = 0; k < c.fit.names.size(); ++k)
-                for (const auto& p : ps) {
-                    if (p.name != c.fit.names[k]) continue;
-                    double hidden = NAN;
-                    for (const auto& [n, v] : d.mechanism.params)
-                        if (n == p.name) hidden = v;
-                    if (std::isnan(hidden) || d.mechanism.id != o.expected) continue;  // another law form: no size to compare
-                    if (p.name == "t0") o.onset_error_ms = std::abs(c.fit.x[k] - hidden);
-                    else if (!std::isnan(p.none) && std::isnan(o.size_error)) o.size_error = calcSizeError(p, c.fit.x[k], hidden);
-                }
+    const DiagnosisResult r = diagnoseBlind(biosid, ref, noise, rq, "truth_", o);
+    scoreDiagnosis(o, r, biosid, d.mechanism);
+    return o;
+}
+
+CaseSpec asVdtL7Diagnosed(const CaseSpec& l7) {
+    CaseSpec cs = l7;
+    for (auto& c : cs.channels) c.compare = c.name == "head_accel_z";
+    return cs;
+}
+
+std::vector<double> simulateCatalogVdt(const CaseSpec& l7, const BaseDrive& drive, const Mechanism& m) {
+    return simulateCatalogSeries(asVdtL7Diagnosed(l7), drive, m).get("head_accel_z").values;
+}
+
+TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq) {
+    std::seed_seq seq{static_cast<unsigned long>(rq.seed), static_cast<unsigned long>(rq.index), 15ul, 7ul};
+    std::mt19937_64 g(seq);
+    const CaseSpec cs0 = asVdtL7Diagnosed(l7);
+    const ModelSpec model = cs0.modelFor(cs0.default_variant);
+    const VdtPulse pulse = loadVdtPulse(cs0);
+    const int every = static_cast<int>(std::lround(cs0.sim.output_dt / 1e-5));
+    static const VdtTrace nominal = solveVdt(model, pulse, {"none", "none", "none", {}, ""}, 1e-5, cs0.sim.t_end, every);
+    const VdtDraw d = drawVdt(model, pulse, rq.mechanism, g, nominal);
+    const NoiseModel noise = drawNoise(rq.noise, g);
+    TrialOutcome o;
+    o.kind = d.mechanism.kind;
+    o.expected = d.mechanism.expected;
+    o.rms_change = d.rms_change;
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [n, v] : d.mechanism.params) params[n] = v;
+    o.truth = {{"case", cs0.id}, {"mechanism", d.mechanism.id}, {"kind", o.kind}, {"expected", o.expected}, {"parameters", params}, {"path", rq.path}, {"differs", d.mechanism.differs}, {"rms_change", d.rms_change}, {"attempts", d.attempts}, {"noise", toJson(noise)}, {"seed", rq.seed}, {"index", rq.index}};
+    std::vector<double> az = d.clean.az;
+    if (rq.path == "synthesize") {
+        const bool catalog = d.mechanism.kind == "none" || d.mechanism.kind == "in_catalog";
+        if (!catalog) {
+            o.skipped = true;
+            return o;
         }
+        az = simulateCatalogVdt(cs0, loadDrive(cs0), d.mechanism);
+        o.truth["differs"] = "the catalog's own effect and Simbody simulate(): the generator is among the candidates";
+    } else if (rq.path != "independent") {
+        throw std::invalid_argument("unknown truth path '" + rq.path + "' (independent, synthesize)");
     }
-    o.truth["verdict"] = {{"id", o.verdict}, {"confidence", o.confidence}, {"ambiguous_with", o.ambiguous_with}, {"bic_only", {{"id", o.verdict_bic}, {"confidence", o.confidence_bic}}}, {"whiteness_only", {{"id", o.verdict_whiteness}, {"confidence", o.confidence_whiteness}}}, {"right", o.right}};  // no wall time: the file is deterministic
+    const Reference ref = measure(d.clean.t, {{"head_accel_z", az}}, noise, g);
+    const DiagnosisResult r = diagnoseBlind(cs0, ref, noise, rq, "truth_vdt_", o);
+    scoreDiagnosis(o, r, cs0, d.mechanism);
     return o;
 }
 

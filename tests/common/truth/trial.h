@@ -18,7 +18,7 @@ namespace neckval::truth {
 struct TrialRequest {
     int index = 0;
     unsigned long seed = 1;            // with index, seeds every draw (any thread, any order)
-    std::string mechanism;             // listMechanisms id
+    std::string mechanism;             // listMechanisms (BioSID) or listVdtMechanisms (VDT L7) id
     std::string noise = "lab";         // drawNoise name
     std::string path = "independent";  // "independent" | "synthesize" (the catalog's own effect and simulate())
     bool quick = true;                 // the diagnosis's quick budget (as the ctest draws)
@@ -55,6 +55,14 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq);
 // The old path: the catalog's effect `m.id` with m's parameters through
 // FitProblem::simulateFull (what `neckval synthesize` writes, without noise).
 Trace simulateCatalog(const CaseSpec& cs, const BaseDrive& drive, const Mechanism& m);
+
+// VDT L7 (cases/vdt-10gz-l7 as loaded): the case as it is diagnosed (its
+// default variant, head_accel_z compared: what seed 000 reports measured for
+// L7); a drawn truth from truth/vdt_truth.h, measured, diagnosed blind.
+CaseSpec asVdtL7Diagnosed(const CaseSpec& l7);
+TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq);
+// The old path for VDT L7: the catalog's effect through simulateFull, head_accel_z [m/s^2].
+std::vector<double> simulateCatalogVdt(const CaseSpec& l7, const BaseDrive& drive, const Mechanism& m);
 
 // The right-verdict rule alone (for tests of it).
 bool isRight(const std::string& kind, const std::string& expected, const std::string& verdict, double confidence);
