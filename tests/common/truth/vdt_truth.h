@@ -2,7 +2,7 @@
 // diagnosis does not use (issue 15): the planar torso-neck-head system of
 // models/atb-torso-neck-head.toml with its equations of motion derived by
 // hand (Kane's method, below) and solved by this file's own fixed-step RK4
-// (truth::stepRk4's scheme on a 9-state vector), not Simbody, not the
+// (the classic RK4 of truth::stepRk4 on an 8-state vector), not Simbody, not the
 // builder, not model/force_laws, not diagnose/effects. Parameters are read
 // from the parsed model spec (masses, centres, inertias, the neck length,
 // the slip axis, the laws' coefficients, the locks); the chest pulse is read
@@ -40,9 +40,10 @@
 //
 // How this truth differs from the fitted model: a different solver (RK4
 // at a fixed h = 10 us against rk-merson with error control at 1e-5) and
-// hand-derived equations in the same coordinates; the pulse linear between
-// its samples (Simbody integrates the drive's exact piecewise-cubic
-// position); an added head mass is a second particle of the head (a mass
+// hand-derived equations in the same coordinates, solved in the torso's
+// frame (the pulse enters only as that frame's acceleration, read from the
+// CSV and linear between samples, the same pulse the drive integrates
+// exactly for Simbody's prescribed motion); an added head mass is a second particle of the head (a mass
 // of its own in the sums), not a recombined mass, centre and inertia; each
 // mechanism is written here from its physical definition, and the
 // out-of-catalog ones (dry friction on the slip, a compression stop on the
@@ -80,6 +81,7 @@ struct VdtTrace {
     std::vector<double> force;                      // NP Voigt force (the slip's law, without a stop or friction) [N], compression positive
     std::vector<double> energy;                     // T + V (V with g_eff at t, elastic energies of the laws and the stop) [J]
     std::vector<double> work_explicit, dissipated;  // int dV/dt|explicit dt, int P_dissipated dt [J]
+    // energy, work_explicit and dissipated are empty for time_offset (a re-read trace).
 };
 
 // The mechanisms this generator knows for VDT L7, by kind.
