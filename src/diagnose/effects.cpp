@@ -270,6 +270,15 @@ std::vector<EffectInfo> makeCatalog() {
              applyUpperNonlinear(out.model, upperJoint(x.cs, x.base), v, "effect upper_joint_nonlinear");
          },
          ""});
+    put({"segment_end_stiffening", "the neck's motion segments stiffen toward the end of their range",
+         "each intervertebral joint has a neutral zone and stiffens beyond it (a sigmoidal moment-rotation curve, "
+         "seed 002 Discussion), not the linear 6x6 element; a cadaver's neck has no muscle tone to mask it",
+         "6x6 elements and [diagnosis] bending_axis", getSegmentStiffeningParams(),
+         [](const EffectContext& x) { return findSegmentStiffeningProblem(x.base, x.cs.diagnosis.bending_axis); }, nullptr,
+         [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
+             applySegmentStiffening(out.model, x.cs.diagnosis.bending_axis, v, "effect segment_end_stiffening");
+         },
+         ""});
     return cat;
 }
 

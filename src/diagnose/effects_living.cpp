@@ -66,11 +66,46 @@ std::vector<EffectParam> getUpperNonlinearParams() {
 
 void applyUpperNonlinear(ModelSpec& m, const std::string& joint, const std::vector<double>& v, const std::string& why) {
     for (const char* k : {".k55_pos", ".k55_neg"}) m.setParam(joint + k, m.params.at(joint + k).scalar() * v.at(0), {"derived", why});
-    m.laws.push_back({joint, "neutral_zone"});
+    m.laws.push_back({joint, "neutral_zone", ""});
     m.params[joint + ".nz_k"] = scalarParam(0, "N m/rad", why);
     m.params[joint + ".nz_width"] = scalarParam(v.at(1) * kDeg, "rad", why);
     m.params[joint + ".nz_k_end"] = scalarParam(v.at(2), "N m/rad^2", why);
     m.params[joint + ".nz_c"] = scalarParam(0, "N m s/rad", why);
+}
+
+std::string findSegmentStiffeningProblem(const ModelSpec& m, const std::string& axis) {
+    if (axis.empty()) return "no [diagnosis] bending_axis";
+    if (m.elements6.empty()) return "the model has no 6x6 elements";
+    // One neutral_zone law per joint: its parameters are keyed by the joint.
+    for (const auto& l : m.laws)
+        for (const auto& j : m.elements6)
+            if (l.joint == j && l.type == "neutral_zone") return "joint " + j + " already has a neutral_zone law";
+    return "";
+}
+
+std::vector<EffectParam> getSegmentStiffeningParams() {
+    // factor >= 0.1 keeps each element positive definite (as
+    // upper_joint_nonlinear; k44 couples to t_y through k24 = 450 N/rad:
+    // 0.1 x 171.9 x 122e3 > 450^2). k_end per unit A: 1e4 N m/rad^2 gives
+    // an A = 2 segment 25 N m at 5 deg past the zone.
+    using R = EffectParamRole;
+    return {withRole({"factor", "1", "elements' bending stiffness / modelled", 0.1, 1.0, true, 0.6, 1.0}, R::size),
+            withRole({"width", "deg", "half width of each segment's neutral zone", 1.0, 15.0, false, 5.0}, R::shape),
+            withRole({"k_end", "N m/rad^2", "quadratic stiffening beyond the zone, per unit level factor A", 0.0, 50000.0,
+                      false, 5000.0, 0.0},
+                     R::size)};
+}
+
+void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::vector<double>& v, const std::string& why) {
+    const std::vector<const char*> ks = axis == "x" ? std::vector<const char*>{".k44"} : std::vector<const char*>{".k55_pos", ".k55_neg"};
+    for (const auto& j : m.elements6) {
+        for (const char* k : ks) m.setParam(j + k, m.params.at(j + k).scalar() * v.at(0), {"derived", why});
+        m.laws.push_back({j, "neutral_zone", axis == "x" ? "rotation_x" : ""});
+        m.params[j + ".nz_k"] = scalarParam(0, "N m/rad", why);
+        m.params[j + ".nz_width"] = scalarParam(v.at(1) * kDeg, "rad", why);
+        m.params[j + ".nz_k_end"] = scalarParam(v.at(2) * m.params.at(j + ".A").scalar(), "N m/rad^2", why);
+        m.params[j + ".nz_c"] = scalarParam(0, "N m s/rad", why);
+    }
 }
 
 }  // namespace neckval

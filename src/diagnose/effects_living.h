@@ -11,6 +11,16 @@
 //    stiff at the end of the range (seed 002 Discussion: a more compliant
 //    C0-C1 with the sigmoidal shape of refs 29, 33). Vanishes at factor 1,
 //    k_end 0.
+//  segment_end_stiffening: every 6x6 element keeps a fraction `factor` of
+//    its bending stiffness about the case's bending_axis (k44 for x, k55_pos
+//    and k55_neg for y), and a neutral_zone law on that angle (phi_x:
+//    coordinate rotation_x; phi_y) adds A_j k_end (|phi| - width)^2 beyond
+//    +/- width, A_j the level's factor: each motion segment compliant about
+//    neutral and stiff toward the end of its range, the whole neck's version
+//    of upper_joint_nonlinear (the seed's refs 29, 33, 34 on motion
+//    segments; a cadaver's neck has no muscle tone to hide its neutral
+//    zone). Vanishes at factor 1, k_end 0. Limits: symmetric, elastic, one
+//    axis per case (an oblique load bends about both).
 #pragma once
 #include <string>
 #include <vector>
@@ -26,5 +36,9 @@ void applyActiveMuscles(ModelSpec& m, const std::vector<double>& v, const std::s
 std::string findUpperNonlinearProblem(const ModelSpec& m, const std::string& joint);
 std::vector<EffectParam> getUpperNonlinearParams();
 void applyUpperNonlinear(ModelSpec& m, const std::string& joint, const std::vector<double>& v, const std::string& why);
+
+std::string findSegmentStiffeningProblem(const ModelSpec& m, const std::string& axis);
+std::vector<EffectParam> getSegmentStiffeningParams();
+void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::vector<double>& v, const std::string& why);
 
 }  // namespace neckval

@@ -337,7 +337,12 @@ ModelSpec loadModel(const std::string& path) {
         } catch (const std::invalid_argument& e) {
             l.fail("type", e.what());
         }
-        readLawParams(l, ls.type, ls.joint, m.params, true, {"joint", "type", "description"});
+        ls.coordinate = l.str("coordinate", false);
+        if (!ls.coordinate.empty() && ls.coordinate != "rotation_x" && ls.coordinate != "rotation_z")
+            l.fail("coordinate", "'" + ls.coordinate + "'; expected rotation_x or rotation_z (a bushing6's phi_x or phi_z), or none");
+        if (!ls.coordinate.empty() && findJointLaw(ls.type).coordinate != "rotation")
+            l.fail("coordinate", "a " + ls.coordinate + " needs a rotation law; " + ls.type + " acts on a translation");
+        readLawParams(l, ls.type, ls.joint, m.params, true, {"joint", "type", "description", "coordinate"});
         m.laws.push_back(ls);
     }
     readSpatialParts(top, m, jointNames, names);
@@ -348,7 +353,7 @@ namespace {
 
 ChannelSpec readChannel(const TomlTable& c) {
     c.allowOnly({"name", "quantity", "unit", "body", "relative_to", "point", "joint",
-                 "component", "sign", "compare", "convention", "measure"});
+                 "component", "sign", "compare", "convention", "measure", "cut"});
     ChannelSpec ch;
     ch.name = c.str("name");
     ch.quantity = c.str("quantity");
@@ -383,6 +388,10 @@ ChannelSpec readChannel(const TomlTable& c) {
     ch.joint = field("joint", q->joint);
     ch.component = choice("component", q->components);
     ch.measure = choice("measure", q->measures);
+    if (q->cuts.empty())
+        field("cut", FieldUse::unused);
+    else
+        ch.cut = c.has("cut") ? choice("cut", q->cuts) : q->cuts.front();
     ch.sign = c.num("sign", false, 1.0);
     if (ch.sign != 1.0 && ch.sign != -1.0) c.fail("sign", "expected 1 or -1");
     ch.compare = c.boolean("compare", true);
@@ -443,7 +452,7 @@ std::vector<FreeParamSpec> readFreeParams(const TomlTable& t, const CaseSpec& cs
 // [diagnosis]: free parameters and what the effects act on (docs/case-format.md).
 void readDiagnosis(const TomlTable& d, CaseSpec& cs) {
     d.allowOnly({"free", "joints", "upper_joint", "head_body", "noise_db", "min_change", "axial_compliance_variant",
-                 "axial_compliance_free", "stiffness_params", "damping_params", "base_rotation"});
+                 "axial_compliance_free", "stiffness_params", "damping_params", "base_rotation", "bending_axis"});
     for (const char* key : {"stiffness_params", "damping_params"}) {
         auto& list = std::string(key) == "stiffness_params" ? cs.diagnosis.stiffness_params : cs.diagnosis.damping_params;
         list = splitList(d.str(key, false));
@@ -458,6 +467,11 @@ void readDiagnosis(const TomlTable& d, CaseSpec& cs) {
     if (!ds.upper_joint.empty() && !cs.model.bodyByJoint(ds.upper_joint))
         d.fail("upper_joint", "'" + ds.upper_joint + "' names no joint of model " + cs.model.id);
     ds.head_body = d.str("head_body", false, "head");
+    ds.bending_axis = d.str("bending_axis", false);
+    if (!ds.bending_axis.empty() && ds.bending_axis != "x" && ds.bending_axis != "y")
+        d.fail("bending_axis", "'" + ds.bending_axis + "'; expected x (lateral bending) or y (flexion)");
+    if (!ds.bending_axis.empty() && cs.model.elements6.empty())
+        d.fail("bending_axis", "model " + cs.model.id + " has no 6x6 elements to bend");
     ds.noise_db = d.num("noise_db", false, 30);
     ds.min_change = d.num("min_change", false, 0.02);
     if (!(ds.min_change >= 0 && ds.min_change < 1)) d.fail("min_change", "expected a fraction of the channel RMS in [0, 1)");

@@ -241,8 +241,14 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         if (b.joint == "bushing6" || spec.params.count(b.name + ".rest_angle_y")) {
             ix = spatial::addBushing6(parent, spec, b);
             // A rotation law on a bushing6 joint acts on its flexion angle
-            // phi_y (Bushing q0, u0 = its rate: work-conjugate), beside the 6x6 element.
-            if (b.joint == "bushing6") m.coords[b.joint_name + ".rotation"] = {ix, 0};
+            // phi_y (Bushing q0, u0 = its rate: work-conjugate), beside the
+            // 6x6 element; with coordinate rotation_x on phi_x (q2), rotation_z
+            // on phi_z (q1) (builder_spatial.cpp: kBushingOf).
+            if (b.joint == "bushing6") {
+                m.coords[b.joint_name + ".rotation"] = {ix, 0};
+                m.coords[b.joint_name + ".rotation_x"] = {ix, 2};
+                m.coords[b.joint_name + ".rotation_z"] = {ix, 1};
+            }
         } else if (rot && tr) ix = m.addPinSlider(parent, b, body);
         else if (rot) ix = m.addPin(parent, b, body, first);
         else if (tr && first && (spec.params.count(b.name + ".rotation_accel_y") || spec.params.count(b.name + ".translation2_accel")))
@@ -264,7 +270,10 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         if (!kinds)
             throw std::invalid_argument("model " + spec.id + ": law " + l.type + " on joint '" + l.joint +
                                         "' needs a joint with a " + coord + " (pin, slider, pin_slider; bushing6 for a rotation)");
-        const auto it = m.coords.find(l.joint + "." + coord);
+        if (!l.coordinate.empty() && b->joint != "bushing6")
+            throw std::invalid_argument("model " + spec.id + ": law " + l.type + " on joint '" + l.joint + "': coordinate " +
+                                        l.coordinate + " needs a bushing6 joint (a " + b->joint + " has one rotation)");
+        const auto it = m.coords.find(l.joint + "." + (l.coordinate.empty() ? coord : l.coordinate));
         if (it == m.coords.end()) continue;  // coordinate locked: the law has nothing to act on
         e.mbx = it->second.mbx;
         e.qi = it->second.index;

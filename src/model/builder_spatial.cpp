@@ -518,7 +518,8 @@ double SpatialParts::calcMobilizerReactionMoment(const State& s, const ChannelSp
     return pick(calcLoad(s, ch, true, false), ch, false);
 }
 
-// The section load below `body` (model/section_loads.h), or Simbody's
+// The section load below `body` (model/section_loads.h; cut = above_body:
+// below its outboard bodies, `body` itself excluded), or Simbody's
 // reaction across `joint`'s mobilizer: the force or the moment, in
 // relative_to's axes (ground by default).
 Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch, bool mobilizer, bool force) const {
@@ -533,6 +534,7 @@ Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch, bool mobilize
         std::vector<double> mass;
         std::vector<Vec3> c0;
         for (const auto& b : findSectionBodies(d.spec, ch.body)) {
+            if (ch.cut == "above_body" && b == ch.body) continue;
             ix.push_back(d.bodyIx.at(b));
             mass.push_back(d.spec.params.at(b + ".mass").scalar());
             c0.push_back(d.initialPos.at(b + ".com|ground"));

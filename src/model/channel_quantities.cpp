@@ -58,6 +58,7 @@ std::string formatChannelQuantityTable() {
             if (use != FieldUse::unused) (use == FieldUse::required ? req : opt).push_back(std::string("`") + name + "`");
         if (!q.components.empty()) req.push_back("`component`");
         if (!q.measures.empty()) req.push_back("`measure`");
+        if (!q.cuts.empty()) opt.push_back("`cut` (" + join(q.cuts, ", ") + ")");
         os << "| `" << q.name << "` | " << q.si_unit << " | " << q.meaning << " | " << kStage[q.stage + 1] << " | "
            << join(req, ", ") << " | " << join(opt, ", ") << " | " << join(q.components, ", ") << " | "
            << join(q.measures, ", ") << " | " << q.fields_note << " |\n";

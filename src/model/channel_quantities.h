@@ -28,6 +28,7 @@ struct ChannelQuantityInfo {
     std::vector<std::string> components;  // allowed values of `component`; empty: no component
     std::vector<std::string> measures;    // allowed values of `measure`; empty: no measure
     std::string fields_note;              // what the fields mean, for the docs
+    std::vector<std::string> cuts;        // allowed values of `cut`, the first the default; empty: no cut
 };
 
 const std::vector<ChannelQuantityInfo>& getChannelQuantityTable();

@@ -14,8 +14,12 @@
 // the force and moment it applies to the section (Kang 2018's base cell:
 // the loads on the specimen). "zeroed" subtracts the load at rest in the
 // initial pose (-sum m_i g and its moment), as a cell zeroed before the
-// test. Limits: the inverse dynamics is exact for rigid bodies; the cut is
-// the whole interface (a force that crosses it elsewhere is counted in).
+// test. A channel's cut = above_body leaves `body` out (its outboard bodies
+// only, moments still about a point of `body`): a cell whose reading
+// excludes the inertia of the body it holds (Kang 2018's T1 in the potting,
+// whose mass rides with the sled). Limits: the inverse dynamics is exact for
+// rigid bodies; the cut is the whole interface (a force that crosses it
+// elsewhere is counted in).
 //
 // Mobilizer reaction (SimbodyMatterSubsystem::calcMobilizerReactionForces):
 // the force and moment the parent applies to the child across `joint`'s

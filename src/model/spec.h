@@ -75,6 +75,11 @@ struct BodySpec {
 struct JointLawSpec {
     std::string joint;  // joint_name of a body
     std::string type;   // an entry of getJointLawTable() (model/force_laws.h)
+    // The coordinate it acts on when the joint has several of its kind: ""
+    // (the law's own: a bushing6's flexion phi_y for a rotation law),
+    // "rotation_x" (a bushing6's lateral bending phi_x) or "rotation_z" (its
+    // axial rotation phi_z).
+    std::string coordinate;
     // Parameters under "<joint>.<name>", the list fixed by the type.
 };
 
@@ -158,6 +163,7 @@ struct ChannelSpec {
     std::string quantity;  // an entry of getChannelQuantityTable() (model/channel_quantities.h)
     std::string body, relative_to, point, joint, component;
     std::string measure;  // point_acceleration: "kinematic" (also if empty) or "accelerometer"
+    std::string cut;      // section loads: "below_body" (the default) or "above_body"; empty otherwise
     double sign = 1;
     bool compare = true;     // scored against the reference
     std::string convention;  // words: what positive means
@@ -296,7 +302,11 @@ struct DiagnosisSpec {
     std::vector<std::string> stiffness_params, damping_params;  // explicit targets (empty: by law type)
     std::string upper_joint;                                    // joint of the head (upper_joint_compliance)
     std::string head_body = "head";                             // body for added_head_mass
-    double noise_db = 30;                                       // the case's noise model: white, SNR in dB
+    // The axis the input bends the neck about, in the 6x6 elements' frames:
+    // "x" (lateral bending), "y" (flexion) or "" (not stated: the effect
+    // segment_end_stiffening does not apply).
+    std::string bending_axis;
+    double noise_db = 30;  // the case's noise model: white, SNR in dB
     // The smallest change an effect must add to the recalibrated curves
     // (RMS, relative to each channel's reference RMS) to be named: below it
     // the effect may be fitting the record's systematic errors (zero offset,

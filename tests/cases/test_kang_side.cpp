@@ -65,7 +65,7 @@ TEST(KangSide, MeasuredLateralForceCarriesLittleOfTheSpecimensMomentum) {
     // A specimen of mass m that ends moving with the sled needs m v of
     // impulse from the cell (the ring's pull aside). For the lightest
     // plausible specimen above the cell (a 4 kg head alone: the model's
-    // head-neck is 7.35 kg) that is 12.9 N s; the mean delivers 0.6 N s. A
+    // head-neck above T1 is 6.35 kg) that is 12.9 N s; the mean delivers 0.6 N s. A
     // factor of 5 margin keeps the test about the finding, not the digits.
     const double m_min = 4.0;  // kg, assumed lower bound (a head without a neck)
     EXPECT_LT(impulse, m_min * v_sled / 5) << "impulse " << impulse << " N s";

@@ -60,6 +60,37 @@ TEST(EffectsLiving, UpperJointNonlinearSoftensTheElementAndStiffensBeyondTheZone
     EXPECT_NE(why, "");
 }
 
+// The Kang side case (bending_axis = "x"): C0C1 bent laterally by 0.3 rad
+// (phi_x, Bushing q2), nothing else. factor 0.5, width 5 deg, k_end 1e4
+// N m/rad^2 per unit A. By hand: the element's moment about x A factor k44
+// phi_x = 3.11 * 0.5 * 171.9 * 0.3 = 80.19 N m (no other coordinate moves,
+// so no coupling adds); the neutral_zone law's 3.11 * 1e4 (0.3 - 0.087266)^2
+// = 1407.6 N m, resisting the bend. Flexion keeps its stiffness.
+TEST(EffectsLiving, SegmentEndStiffeningActsOnTheCasesBendingAxisAtEveryLevel) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-side");
+    const ModelSpec base = cs.modelFor(cs.default_variant);
+    std::string why;
+    ASSERT_EQ(findEffectParams("segment_end_stiffening", cs, base, &why).size(), 3u) << why;
+    const EffectedModel e = applyEffect("segment_end_stiffening", {0.5, 5.0, 1e4}, cs, base);
+    int laws = 0;
+    for (const auto& l : e.model.laws) laws += l.type == "neutral_zone" && l.coordinate == "rotation_x";
+    EXPECT_EQ(laws, 8);  // every level
+    EXPECT_EQ(e.model.params.at("C7T1.nz_k_end").scalar(), 1.98 * 1e4);
+    EXPECT_EQ(e.model.params.at("C7T1.k55_pos").scalar(), base.params.at("C7T1.k55_pos").scalar());
+    SimbodyModel model(e.model, loadDrive(cs));
+    const SimTK::MultibodySystem& sys = model.getSystem();
+    SimTK::State s = sys.getDefaultState();                                                       // the nominal pose (the case's equilibrium start aside)
+    sys.getMatterSubsystem().getMobilizedBody(SimTK::MobilizedBodyIndex(10)).setOneQ(s, 2, 0.3);  // C0C1 phi_x
+    sys.realize(s, SimTK::Stage::Velocity);
+    // 1e-9 N m: products of exact numbers.
+    EXPECT_NEAR(model.calcChannel(s, channel("element6_moment", "C0C1", "x")), 3.11 * 0.5 * 171.9 * 0.3, 1e-9);
+    const double excess = 0.3 - 5 * M_PI / 180;
+    EXPECT_NEAR(model.calcChannel(s, channel("joint_moment", "C0C1", "")), 3.11 * 1e4 * excess * excess, 1e-9);
+    // Without a bending axis the effect does not apply (the NBDL cases state none).
+    findEffectParams("segment_end_stiffening", frontal(), frontal().modelFor("baseline"), &why);
+    EXPECT_EQ(why, "no [diagnosis] bending_axis");
+}
+
 TEST(EffectsLiving, ActiveMusclesSetsTheExcitation) {
     const EffectedModel e = applied("active_muscles", {0.1, 0.7, 40.0});
     EXPECT_EQ(e.model.params.at("muscle.active.enabled").scalar(), 1.0);

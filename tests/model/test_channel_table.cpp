@@ -78,6 +78,8 @@ TEST(ChannelTable, LoaderChecksFieldsAgainstTheTable) {
     EXPECT_NE(comp.find("expected one of: x, y, z, resultant"), std::string::npos) << comp;
     const std::string unused = loadWithChannelEdit("component = \"resultant\"", "component = \"resultant\"\njoint = \"HN\"");
     EXPECT_NE(unused.find("channel[3].joint: not used by quantity point_acceleration"), std::string::npos) << unused;
+    const std::string cut = loadWithChannelEdit("component = \"resultant\"", "component = \"resultant\"\ncut = \"above_body\"");
+    EXPECT_NE(cut.find("channel[3].cut: not used by quantity point_acceleration"), std::string::npos) << cut;
     const std::string missing = loadWithChannelEdit("body = \"head\"\ncomponent", "component");
     EXPECT_NE(missing.find("channel[3].body: missing"), std::string::npos) << missing;
 }

@@ -57,7 +57,7 @@ gravity = )" +
 }
 
 ChannelSpec channel(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
-                    const std::string& measure = "total") {
+                    const std::string& measure = "total", const std::string& cut = "below_body") {
     ChannelSpec ch;
     ch.name = quantity + "_" + c;
     ch.quantity = quantity;
@@ -65,6 +65,7 @@ ChannelSpec channel(const std::string& quantity, const std::string& body, const 
     ch.joint = joint;
     ch.component = c;
     ch.measure = quantity.rfind("section_", 0) == 0 ? measure : "";
+    ch.cut = quantity.rfind("section_", 0) == 0 ? cut : "";
     return ch;
 }
 
@@ -72,8 +73,8 @@ struct Loads {
     std::unique_ptr<SimbodyModel> m;
     SimTK::State s;
     double get(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
-               const std::string& measure = "total") const {
-        return m->calcChannel(s, channel(quantity, body, joint, c, measure));
+               const std::string& measure = "total", const std::string& cut = "below_body") const {
+        return m->calcChannel(s, channel(quantity, body, joint, c, measure, cut));
     }
 };
 
@@ -121,6 +122,24 @@ TEST(SectionLoads, AcceleratedSledSectionIsMassTimesAccelerationMinusGravity) {
     EXPECT_NEAR(l.get("section_force", "neck", "", "y", "zeroed"), 0.0, kTol);
     EXPECT_NEAR(l.get("mobilizer_reaction_force", "", "W", "x"), (kMn + kMh) * A, kTol);
     EXPECT_NEAR(l.get("mobilizer_reaction_moment", "", "W", "z"), mz, kTol);
+}
+
+// cut = above_body: the neck (welded to the sled, as Kang's potted T1) is
+// left out, so the cell reads the head alone, moments still about the neck
+// origin: F_x = m_h A, M_z = m_h (g x_h - A y_h) with the head com at
+// (0.2, 0.15) from it; zeroed, the head's weight drops out.
+TEST(SectionLoads, CutAboveBodyLeavesTheHeldBodysInertiaOut) {
+    const double A = 5.0;
+    const Loads l = makeLoads(false, A);
+    EXPECT_NEAR(l.get("section_force", "neck", "", "x", "total", "above_body"), kMh * A, kTol);
+    EXPECT_NEAR(l.get("section_force", "neck", "", "y", "total", "above_body"), kMh * kG, kTol);
+    EXPECT_NEAR(l.get("section_moment", "neck", "", "z", "total", "above_body"), kMh * (kG * 0.2 - A * 0.15), kTol);
+    EXPECT_NEAR(l.get("section_force", "neck", "", "x", "zeroed", "above_body"), kMh * A, kTol);
+    EXPECT_NEAR(l.get("section_force", "neck", "", "y", "zeroed", "above_body"), 0.0, kTol);
+    EXPECT_NEAR(l.get("section_moment", "neck", "", "z", "zeroed", "above_body"), -kMh * A * 0.15, kTol);
+    // The difference from the default cut is the neck's own inertia, m_n (A - g).
+    EXPECT_NEAR(l.get("section_force", "neck", "", "x") - l.get("section_force", "neck", "", "x", "total", "above_body"),
+                kMn * A, kTol);
 }
 
 TEST(SectionLoads, HeadReleasedOnAFreePinIsNewtonsSecondLaw) {
