@@ -85,9 +85,10 @@ TEST(DejagerModel, C0C1LoadForPrescribedDeformationByHand) {
 // muscle work = integral of -F_active dL/dt (model/muscle_hill.h).
 struct Balance {
     double drift = 0, t_drift = 0, max_elastic = 0, w_diss = 0, w_motion = 0, w_muscle = 0;
+    double max_watched = 0;  // largest |value| of the watched channel, if any
 };
 
-Balance runBalance(const ModelSpec& spec, const CaseSpec& cs) {
+Balance runBalance(const ModelSpec& spec, const CaseSpec& cs, const ChannelSpec* watch = nullptr) {
     SimbodyModel model(spec, loadDrive(cs));
     const SimTK::MultibodySystem& sys = model.getSystem();
     SimTK::State s0 = model.makeInitialState();
@@ -116,10 +117,11 @@ Balance runBalance(const ModelSpec& spec, const CaseSpec& cs) {
             b.t_drift = s.getTime();
         }
         b.max_elastic = std::max(b.max_elastic, e.elastic);
+        if (watch) b.max_watched = std::max(b.max_watched, std::abs(model.calcChannel(s, *watch)));
         prev = e;
     }
     std::printf(
-        "dejager frontal: energy drift %.3e J at %.1f ms; peak elastic %.2f J; damping work %.2f J; "
+        "dejager: energy drift %.3e J at %.1f ms; peak elastic %.2f J; damping work %.2f J; "
         "motion work %.1f J; muscle work %.3f J\n",
         b.drift, b.t_drift * 1e3, b.max_elastic, b.w_diss,
         b.w_motion, b.w_muscle);
@@ -149,4 +151,33 @@ TEST(DejagerModel, EnergyBalanceFrontalWithActiveMuscles) {
     const Balance b = runBalance(spec, cs);
     EXPECT_LT(b.drift, 1e-3);
     EXPECT_GT(std::abs(b.w_muscle), 0.1);  // the muscles do work: the balance counts it (not vacuous)
+}
+
+// A rotation law on a bushing6's lateral angle (coordinate rotation_x, phi_x
+// = Bushing q2): neutral_zone laws at all eight levels of the Kang side
+// case (a lateral pulse, so the neck bends about x), zone +/- 3 deg, k_end
+// 2e4 A_j N m/rad^2, undamped. The law's torque must be the generalized
+// force conjugate to q2 and its energy the integral of that torque, else
+// the balance drifts by the law's work. Same 1e-3 J as above (measured
+// 2026-12-24: drift 1.4e-5 J, peak elastic 24.6 J, the C0-C1 law's torque
+// up to 9.2 N m).
+TEST(DejagerModel, EnergyBalanceLateralWithNeutralZoneLawsOnPhiX) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-side");
+    ModelSpec spec = cs.modelFor(cs.default_variant);
+    for (const auto& j : spec.elements6) {
+        spec.laws.push_back({j, "neutral_zone", "rotation_x"});
+        const double A = spec.params.at(j + ".A").scalar();
+        for (const auto& [k, v] : {std::pair<const char*, double>{".nz_k", 0.0}, {".nz_width", 3 * M_PI / 180}, {".nz_k_end", 2e4 * A}, {".nz_c", 0.0}}) {
+            Param p;
+            p.value = {v};
+            p.origin = {"assumed", "test"};
+            spec.params[j + k] = p;
+        }
+    }
+    ChannelSpec law = channel("joint_moment", "C0C1", "");
+    law.component = "";
+    const Balance b = runBalance(spec, cs, &law);
+    std::printf("largest C0-C1 law torque %.2f N m\n", b.max_watched);
+    EXPECT_LT(b.drift, 1e-3);
+    EXPECT_GT(b.max_watched, 1.0);  // N m: the C0-C1 law is engaged (not vacuous)
 }
