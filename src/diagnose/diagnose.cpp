@@ -527,6 +527,49 @@ void DiagnosisContext::findThreshold(const ModelCandidate& rec, DiagnosisResult&
 
 }  // namespace
 
+namespace {
+
+// The candidate outweighing the verdict's model `named`, if any, with what
+// set it aside (`gate(c)`: "threshold" or "min_change"), into R.set_aside,
+// R.set_aside_weight and R.decided_by, and a sentence on the verdict's
+// confidence into R.verdict_text (the weights are step 4's, summing to 1).
+template <class Gate>
+void noteSetAside(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
+                  DiagnosisResult& R, const ModelCandidate* named, Gate gate) {
+    const ModelCandidate* top = &nom;
+    for (const ModelCandidate* c : {&nom, &rec})
+        if (c->weight > top->weight) top = c;
+    for (const auto& c : eff)
+        if (c.weight > top->weight) top = &c;
+    R.set_aside.clear();
+    R.set_aside_weight = 0;
+    R.decided_by = "bic";
+    if (top == named || top->weight <= named->weight) return;
+    R.set_aside = top->id;
+    R.set_aside_weight = top->weight;
+    R.decided_by = gate(*top);
+    std::string why;
+    if (top == &rec)
+        why = fmt::format("improves the BIC over the nominal model by {:.1f}, below the threshold of {:.3g}", nom.d_bic, R.threshold);
+    else if (top == &nom)
+        why = "is not the model the threshold selects";
+    else if (R.decided_by == "min_change")
+        why = fmt::format("adds {:.1f} % of the channels' RMS to the recalibrated curves, below the {:.0f} % floor", 100 * top->change_vs_recalibrate,
+                          100 * R.min_change);
+    else if (top->id.find('+') != std::string::npos && -top->d_bic > R.threshold && top->d_aicc < 0)
+        why = fmt::format("does not beat each of its two effects alone by the threshold of {:.3g}", R.threshold);
+    else {
+        why = fmt::format("improves the BIC over recalibrate by {:.1f} (threshold {:.3g}{})", -top->d_bic, R.threshold,
+                          top->d_aicc >= 0 ? ", and not the AICc" : "");
+        if (top->change_vs_recalibrate < R.min_change)
+            why += fmt::format(" and adds {:.1f} % of the channels' RMS (floor {:.0f} %)", 100 * top->change_vs_recalibrate, 100 * R.min_change);
+    }
+    R.verdict_text += fmt::format(". Confidence {:.2f}, the BIC weight of {} itself: {} holds more ({:.2f}) but {}",
+                                  named->weight, named->id, top->id, top->weight, why);
+}
+
+}  // namespace
+
 // Step 5b: the verdict; returns the effects ranked by BIC (pairs that do
 // not earn their second effect left out, effects below the floor too).
 std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
@@ -574,10 +617,9 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
     } else if (nom.d_bic > R.threshold) {
         R.verdict = "recalibrate";
         R.best_id = "recalibrate";
-        // An effect below the floor is, to this verdict, the recalibration
-        // with a negligible extra: its BIC weight counts for it.
+        // Its own weight only: an effect the floor or the threshold sets
+        // aside keeps its weight as evidence against this verdict.
         R.confidence = rec.weight;
-        for (const auto* c : small) R.confidence += c->weight;
         R.verdict_text = "recalibrate: the structure fits once the free parameters are refitted; no effect ";
         R.verdict_text += floored ? fmt::format(
                                         "both improves it by the threshold and adds {:.0f} % of the channels' RMS "
@@ -593,9 +635,17 @@ std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, cons
     } else {
         R.verdict = "none";
         R.best_id = "nominal";
-        R.confidence = nom.weight + rec.weight;
+        R.confidence = nom.weight;
         R.verdict_text = "none: the model is adequate; neither refitting nor any effect improves it by the threshold";
     }
+    const ModelCandidate* named = R.verdict == "none" ? &nom : R.verdict == "recalibrate" ? &rec
+                                                                                          : ranked[0];
+    noteSetAside(nom, rec, eff, R, named, [&](const ModelCandidate& c) {
+        if (&c == &rec) return "threshold";  // it did not beat the nominal model by the threshold
+        if (&c == &nom) return "threshold";
+        if (!pairEarns(c) || -c.d_bic <= R.threshold || c.d_aicc >= 0) return "threshold";
+        return c.change_vs_recalibrate < R.min_change ? "min_change" : "threshold";
+    });
     return ranked;
 }
 
@@ -1016,6 +1066,15 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     endRunningStep("comparison and threshold", before);
     before = runningCost();
     applyHeldOutCheck(R, cs, drive, nominal, freeParams, rec, ranked, o);  // flexible candidates checked where their fit could not see
+    if (!R.held_out.verdict_before.empty() && (R.verdict != R.held_out.verdict_before || R.confidence < R.held_out.confidence_before)) {
+        // The held-out weight is now the confidence (its own statistic);
+        // an effect it turned into recalibrate is what it set aside.
+        R.decided_by = "held_out";
+        if (R.verdict != R.held_out.verdict_before) {
+            R.set_aside = R.held_out.verdict_before;
+            R.set_aside_weight = R.held_out.confidence_before;
+        }
+    }
     endRunningStep("held-out time blocks", before);
     R.candidates.push_back(nom);
     R.candidates.push_back(rec);
@@ -1025,6 +1084,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
         if (c->id == R.best_id && c != &nom && c != &rec) analysed.push_back(c);
     x.testResiduals(analysed, R);
     checkUnexplained(nom, rec, eff, R);
+    if (R.verdict == "unexplained") R.decided_by = "residuals";
     if (!windowFits.empty()) x.testWindowConstancy(R);  // 6b
     // The best effect's own onset is the sharper breakpoint estimate.
     for (const auto& c : R.candidates)
@@ -1050,7 +1110,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["case"] = r.case_id;
     j["variant"] = r.variant;
     j["reference"] = r.reference_label;
-    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"whiteness_only", r.verdict_whiteness_only}, {"threshold_source", r.threshold_source}};
+    j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"decided_by", r.decided_by}, {"set_aside", r.set_aside}, {"set_aside_bic_weight", num(r.set_aside_weight)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"whiteness_only", r.verdict_whiteness_only}, {"threshold_source", r.threshold_source}};
     if (!r.held_out.best.empty()) {
         json ho = json::array();
         for (const auto& h : r.held_out.scores) ho.push_back({{"id", h.id}, {"minus2logL", num(h.m2logL)}, {"weight", num(h.weight)}});

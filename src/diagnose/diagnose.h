@@ -198,7 +198,26 @@ struct DiagnosisResult {
     std::string threshold_source;
     std::string verdict, verdict_text;  // "none" | "recalibrate" | effect id | "ambiguous"
     std::vector<std::string> ambiguous_with;
-    double confidence = 0;  // BIC weight of the verdict's model (capped by its held-out weight)
+    // The BIC weight of the verdict's own model (nominal for "none",
+    // recalibrate for "recalibrate", the effect for an effect or
+    // "ambiguous"; 0 for "unexplained"), capped by its held-out weight; when
+    // the held-out check turns an effect verdict into "recalibrate", the
+    // recalibration's held-out weight. A gate (the threshold, the floor) that
+    // sets a candidate aside does not hand that candidate's weight to the
+    // verdict: the weight stays the evidence against it (issue 15: a damping
+    // ramp at 0.43 set aside read "recalibrate" at 1.000 when the floor's
+    // candidates' weights were added to recalibrate's 0.32).
+    double confidence = 0;
+    // What decided the verdict against the evidence, when something did:
+    // "bic" (the verdict's model holds the largest BIC weight), "threshold"
+    // (a candidate with more weight did not beat its rival by R.threshold:
+    // an effect the recalibration, a pair its single effects, the
+    // recalibration the nominal model), "min_change" (it passed the threshold
+    // but added less than R.min_change), "held_out" (confidence.h) or
+    // "residuals" (checkUnexplained: nothing earns its parameters).
+    std::string decided_by;
+    std::string set_aside;        // the candidate with the largest BIC weight that is not the verdict's ("" when none outweighs it)
+    double set_aside_weight = 0;  // its BIC weight
     HeldOutCheck held_out;
     std::vector<ResidualStats> residuals;
     // The verdict the Ljung-Box test alone gave ("unexplained" where the

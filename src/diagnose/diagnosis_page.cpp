@@ -125,7 +125,20 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     if (j.contains("parameter_set"))
         h << "<p>Parameter set <code>" << esc(j["parameter_set"]["file"].get<std::string>()) << "</code>, fitted on "
           << esc(j["parameter_set"]["fitted_on"].get<std::string>()) << ".</p>\n";
-    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (BIC weight " << fmt::format("{:.2f}", r.confidence) << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
+    // The confidence and, when a gate went against the BIC weights, which one
+    // and what it set aside (DiagnosisResult::decided_by).
+    std::string gate;
+    if (!r.decided_by.empty() && r.decided_by != "bic") {
+        const std::string by = r.decided_by == "threshold"    ? "the BIC threshold"
+                               : r.decided_by == "min_change" ? "the floor on what an effect adds"
+                               : r.decided_by == "held_out"   ? "the held-out check"
+                               : r.decided_by == "residuals"  ? "the residual tests"
+                                                              : r.decided_by;
+        gate = ", decided by " + by;
+        if (!r.set_aside.empty()) gate += fmt::format(" against {} (BIC weight {:.2f})", r.set_aside, r.set_aside_weight);
+    }
+    h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (confidence " << fmt::format("{:.2f}", r.confidence)
+      << esc(gate) << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
     h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
       << "</th><th>gain</th></tr>";
     for (size_t i = 0; i < r.score_before.size(); ++i) {

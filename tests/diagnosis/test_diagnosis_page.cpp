@@ -48,12 +48,25 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     ss << std::ifstream(dir / "diagnosis.html").rdbuf();
     const std::string page = ss.str();
     fs::remove_all(dir);
-    EXPECT_NE(page.find("(BIC weight 0.88; threshold 0.75"), std::string::npos) << page;
+    EXPECT_NE(page.find("(confidence 0.88; threshold 0.75"), std::string::npos) << page;
     EXPECT_NE(page.find(" simulations, 21.0 s.</p>"), std::string::npos) << page;
     EXPECT_NE(page.find("<td>hn_moment</td><td>0.612</td><td>0.934</td><td>+0.322</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td><td>4.6</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("ratio = 0.7 (0.68 .. 0.72) 1<br>"), std::string::npos) << page;
     EXPECT_NE(page.find("time_offset (3.1 % left); "), std::string::npos) << page;
+
+    // A verdict a gate decided says which gate and what it set aside.
+    r.confidence = 0.32;
+    r.decided_by = "threshold";
+    r.set_aside = "damping_ramp";
+    r.set_aside_weight = 0.43;
+    writeDiagnosisPage(r, cs, j, {}, {}, dir.string());
+    std::stringstream s2;
+    s2 << std::ifstream(dir / "diagnosis.html").rdbuf();
+    fs::remove_all(dir);
+    EXPECT_NE(s2.str().find("(confidence 0.32, decided by the BIC threshold against damping_ramp (BIC weight 0.43); threshold 0.75"),
+              std::string::npos)
+        << s2.str();
 }
 
 }  // namespace

@@ -48,8 +48,58 @@ TEST(Verdict, AnEffectBelowTheFloorIsNotNamedWhateverItsBic) {
     EXPECT_EQ(s.R.below_floor, "stiffness_decay");
     EXPECT_NE(s.R.verdict_text.find("stiffness_decay passes the threshold but adds 0.8 %"), std::string::npos) << s.R.verdict_text;
     for (const auto* c : ranked) EXPECT_NE(c->id, "stiffness_decay");
-    // Its BIC weight counts for the recalibration it barely changes.
-    EXPECT_DOUBLE_EQ(s.R.confidence, s.rec.weight + eff[0].weight + eff[1].weight);
+    // The floor, not the evidence, decided: the confidence is the
+    // recalibration's own weight (stiffness_decay's exp(13.4 / 2) = 812 times
+    // larger stays evidence against it), and the result says which gate.
+    EXPECT_DOUBLE_EQ(s.R.confidence, s.rec.weight);
+    EXPECT_EQ(s.R.decided_by, "min_change");
+    EXPECT_EQ(s.R.set_aside, "stiffness_decay");
+    EXPECT_DOUBLE_EQ(s.R.set_aside_weight, eff[0].weight);
+}
+
+// Issue 15's VDT L7 draw (seed 19, draw 1: a damping ramp, factor 2.06 from
+// 128 ms, 7.6 % of RMS, lab noise), as its dumped diagnosis scored it: every
+// effect below both the threshold and the floor, the ramp 0.6 BIC units
+// ahead of the recalibration. The verdict stays `recalibrate` (nothing
+// clears the threshold), but the confidence is the recalibration's BIC
+// weight, 0.32 of 1 here, not 1.000: the five effects' weights were added to
+// it. Normalised weights as step 4 gives them (the sum is 1).
+TEST(Verdict, AGatedCandidateKeepsItsWeightAgainstTheVerdict) {
+    Scored s;
+    std::vector<ModelCandidate> eff = {candidate("damping_ramp", -0.61, 0.011), candidate("quadratic_damping", 2.28, 0.0056),
+                                       candidate("stiffness_decay", 2.71, 0.0121), candidate("time_offset", 3.21, 0.0039)};
+    double sum = s.nom.weight + s.rec.weight;
+    for (const auto& c : eff) sum += c.weight;
+    s.nom.weight /= sum;
+    s.rec.weight /= sum;
+    for (auto& c : eff) c.weight /= sum;
+    decideVerdict(s.nom, s.rec, eff, s.R);
+    EXPECT_EQ(s.R.verdict, "recalibrate");
+    // exp(-0.61 / 2) = 0.74 of the ramp's weight: 1 / (1 + 1.36 + 0.32 + 0.26 + 0.20) = 0.32.
+    EXPECT_NEAR(s.R.confidence, 0.32, 0.005);
+    EXPECT_LT(s.R.confidence, 1 - s.R.set_aside_weight);  // the verdict cannot hold what a rival holds
+    EXPECT_EQ(s.R.set_aside, "damping_ramp");
+    EXPECT_NEAR(s.R.set_aside_weight, 0.43, 0.005);
+    EXPECT_EQ(s.R.decided_by, "threshold");  // 0.6 < 10: the threshold decides before the floor does
+    EXPECT_NE(s.R.verdict_text.find("damping_ramp holds more (0.43) but improves the BIC over recalibrate by 0.6 (threshold 10) "
+                                    "and adds 1.1 % of the channels' RMS (floor 2 %)"),
+              std::string::npos)
+        << s.R.verdict_text;
+}
+
+// "none" is the nominal model's weight alone: a recalibration within the
+// threshold (4 BIC units better, weight exp(2) = 7.4 times the nominal's)
+// leaves the verdict "none" at 1 / 8.4 = 0.12, decided by the threshold.
+TEST(Verdict, NoneIsTheNominalWeightAlone) {
+    Scored s;
+    s.nom = candidate("nominal", 4, 0.01);
+    const std::vector<ModelCandidate> eff = {candidate("time_offset", 6, 0.001)};
+    const double sum = s.nom.weight + s.rec.weight + eff[0].weight;
+    decideVerdict(s.nom, s.rec, eff, s.R);
+    EXPECT_EQ(s.R.verdict, "none");
+    EXPECT_NEAR(s.R.confidence / sum, std::exp(-2.0) / (1 + std::exp(-2.0) + std::exp(-3.0)), 1e-12);
+    EXPECT_EQ(s.R.decided_by, "threshold");
+    EXPECT_EQ(s.R.set_aside, "recalibrate");
 }
 
 // The same gain with a change above the floor is named (the smallest named

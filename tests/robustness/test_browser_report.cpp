@@ -109,13 +109,15 @@ TEST(BrowserReport, DiagnosisPageLoadsClean) {
     Browser b(out / ".profile");
     EXPECT_GE(checkEveryPage(b, out, "diagnosis"), 1);
     // The page's numbers, read back as rendered, against diagnosis.json (a
-    // formatting bug once printed "BIC weight 40.88" for 0.88).
+    // formatting bug once printed "BIC weight 40.88" for 0.88; the verdict's
+    // confidence is followed by ";" or, when a gate decided, by ", decided by").
     const auto j = nlohmann::json::parse(readText(out / "diagnosis.json"));
     b.navigate("file://" + (out / "diagnosis.html").string());
     const std::string text = b.evaluate("document.body.innerText").get<std::string>();
     const double weight = j.at("verdict").at("confidence").get<double>();
     char want[64];
-    std::snprintf(want, sizeof want, "BIC weight %.2f;", weight);
+    if (j.at("verdict").at("decided_by") == "bic") std::snprintf(want, sizeof want, "(confidence %.2f;", weight);
+    else std::snprintf(want, sizeof want, "(confidence %.2f, decided by ", weight);
     EXPECT_NE(text.find(want), std::string::npos) << "page does not say '" << want << "':\n"
                                                   << text.substr(0, 600);
     EXPECT_NE(text.find("The result, and how to apply it"), std::string::npos) << "the page says how to apply the fit";
