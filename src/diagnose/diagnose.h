@@ -28,7 +28,10 @@
 //     nothing in the catalog earns its parameters. An effect is named only if it
 //     also adds at least [diagnosis] min_change (default 2 %) of the
 //     channels' RMS to the recalibrated curves: smaller gains may be
-//     fitting an offset or drift the Gaussian likelihood does not model;
+//     fitting an offset or drift the Gaussian likelihood does not model.
+//     The confidence is the BIC weight of the verdict's own model: a gate
+//     (the threshold, the floor) that sets a heavier candidate aside leaves
+//     that weight against the verdict and is named (decided_by, set_aside);
 //  6. evidence: residuals per channel and phase (RMS, Ljung-Box whiteness,
 //     cross-correlation with the input), sliding-window re-estimation of
 //     the free parameters with a constancy test and a breakpoint estimate.
@@ -249,9 +252,10 @@ struct DiagnosisResult {
 };
 
 // Step 5 of diagnose(), exposed for its unit test: sets R.verdict,
-// verdict_text, confidence, best_id, ambiguous_with and below_floor from the
-// scored candidates (d_bic, d_aicc, weight, change_vs_recalibrate set) and
-// R.threshold, R.min_change; returns the effects that may be named, by BIC.
+// verdict_text, confidence, best_id, ambiguous_with, below_floor,
+// decided_by and set_aside from the scored candidates (d_bic, d_aicc,
+// weight, change_vs_recalibrate set) and R.threshold, R.min_change; returns
+// the effects that may be named, by BIC.
 std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
                                                  const std::vector<ModelCandidate>& eff, DiagnosisResult& R);
 

@@ -70,18 +70,17 @@ TEST(GatedConfidence, ARampTheGatesSetAsideKeepsItsWeightAgainstRecalibrate) {
     ASSERT_NE(top->id, verdictModel) << "the verdict's model holds the largest weight: no gate decided";
     EXPECT_EQ(r.set_aside, top->id);
     EXPECT_DOUBLE_EQ(r.set_aside_weight, top->weight);
-    EXPECT_NE(r.decided_by, "bic");
+    // One of decideVerdict's gates (the held-out check carries its own
+    // predictive weight instead: confidence.h).
+    ASSERT_TRUE(r.decided_by == "threshold" || r.decided_by == "min_change") << r.decided_by;
     // The bounds, and why: a model's BIC weight is its approximate posterior
     // probability among the candidates; a rule that rejects a rival does not
     // move that rival's probability to the verdict. So the verdict's
-    // confidence is at most 1 - the rival's weight, and since the rival holds
-    // more than the verdict's own model, below one half: a wrong verdict
-    // (the truth is a ramp) must not land in the reliability table's >= 0.95
-    // bin. When the held-out check decided, its own weight is the
-    // confidence (confidence.h), still below 1 - the set-aside weight.
-    if (r.decided_by != "held_out") {
-        EXPECT_DOUBLE_EQ(r.confidence, verdictWeight);
-    }
+    // confidence is its own model's weight, at most 1 - the rival's weight,
+    // and since the rival holds more than the verdict's own model, below one
+    // half: a wrong verdict (the truth is a ramp) must not land in the
+    // reliability table's >= 0.95 bin, nor above 0.5.
+    EXPECT_DOUBLE_EQ(r.confidence, verdictWeight);
     EXPECT_LE(r.confidence, 1 - top->weight + 1e-12);
     EXPECT_LT(r.confidence, 0.5);
     // The JSON says which gate decided and what it set aside.
