@@ -525,10 +525,6 @@ void DiagnosisContext::findThreshold(const ModelCandidate& rec, DiagnosisResult&
     }
 }
 
-}  // namespace
-
-namespace {
-
 // The candidate outweighing the verdict's model `named`, if any, with what
 // set it aside (`gate(c)`: "threshold" or "min_change"), into R.set_aside,
 // R.set_aside_weight and R.decided_by, and a sentence on the verdict's
@@ -552,7 +548,7 @@ void noteSetAside(const ModelCandidate& nom, const ModelCandidate& rec, const st
     if (top == &rec)
         why = fmt::format("improves the BIC over the nominal model by {:.1f}, below the threshold of {:.3g}", nom.d_bic, R.threshold);
     else if (top == &nom)
-        why = "is not the model the threshold selects";
+        why = "the threshold compares effects with the recalibration, not with the nominal model";
     else if (R.decided_by == "min_change")
         why = fmt::format("adds {:.1f} % of the channels' RMS to the recalibrated curves, below the {:.0f} % floor", 100 * top->change_vs_recalibrate,
                           100 * R.min_change);
