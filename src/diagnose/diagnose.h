@@ -28,7 +28,10 @@
 //     nothing in the catalog earns its parameters. An effect is named only if it
 //     also adds at least [diagnosis] min_change (default 2 %) of the
 //     channels' RMS to the recalibrated curves: smaller gains may be
-//     fitting an offset or drift the Gaussian likelihood does not model;
+//     fitting an offset or drift the Gaussian likelihood does not model.
+//     The confidence is the BIC weight of the verdict's own model: a gate
+//     (the threshold, the floor) that sets a heavier candidate aside leaves
+//     that weight against the verdict and is named (decided_by, set_aside);
 //  6. evidence: residuals per channel and phase (RMS, Ljung-Box whiteness,
 //     cross-correlation with the input), sliding-window re-estimation of
 //     the free parameters with a constancy test and a breakpoint estimate.
@@ -198,7 +201,26 @@ struct DiagnosisResult {
     std::string threshold_source;
     std::string verdict, verdict_text;  // "none" | "recalibrate" | effect id | "ambiguous"
     std::vector<std::string> ambiguous_with;
-    double confidence = 0;  // BIC weight of the verdict's model (capped by its held-out weight)
+    // The BIC weight of the verdict's own model (nominal for "none",
+    // recalibrate for "recalibrate", the effect for an effect or
+    // "ambiguous"; 0 for "unexplained"), capped by its held-out weight; when
+    // the held-out check turns an effect verdict into "recalibrate", the
+    // recalibration's held-out weight. A gate (the threshold, the floor) that
+    // sets a candidate aside does not hand that candidate's weight to the
+    // verdict: the weight stays the evidence against it (issue 15: a damping
+    // ramp at 0.43 set aside read "recalibrate" at 1.000 when the floor's
+    // candidates' weights were added to recalibrate's 0.32).
+    double confidence = 0;
+    // What decided the verdict against the evidence, when something did:
+    // "bic" (the verdict's model holds the largest BIC weight), "threshold"
+    // (a candidate with more weight did not beat its rival by R.threshold:
+    // an effect the recalibration, a pair its single effects, the
+    // recalibration the nominal model), "min_change" (it passed the threshold
+    // but added less than R.min_change), "held_out" (confidence.h) or
+    // "residuals" (checkUnexplained: nothing earns its parameters).
+    std::string decided_by;
+    std::string set_aside;        // the candidate with the largest BIC weight that is not the verdict's ("" when none outweighs it)
+    double set_aside_weight = 0;  // its BIC weight
     HeldOutCheck held_out;
     std::vector<ResidualStats> residuals;
     // The verdict the Ljung-Box test alone gave ("unexplained" where the
@@ -230,9 +252,10 @@ struct DiagnosisResult {
 };
 
 // Step 5 of diagnose(), exposed for its unit test: sets R.verdict,
-// verdict_text, confidence, best_id, ambiguous_with and below_floor from the
-// scored candidates (d_bic, d_aicc, weight, change_vs_recalibrate set) and
-// R.threshold, R.min_change; returns the effects that may be named, by BIC.
+// verdict_text, confidence, best_id, ambiguous_with, below_floor,
+// decided_by and set_aside from the scored candidates (d_bic, d_aicc,
+// weight, change_vs_recalibrate set) and R.threshold, R.min_change; returns
+// the effects that may be named, by BIC.
 std::vector<const ModelCandidate*> decideVerdict(const ModelCandidate& nom, const ModelCandidate& rec,
                                                  const std::vector<ModelCandidate>& eff, DiagnosisResult& R);
 
