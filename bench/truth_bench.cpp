@@ -99,11 +99,12 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
         std::printf("\n");
     }
     int nIn = 0, inRight = 0, nSize = 0, sizeOk = 0, nOnset = 0, onsetOk = 0, nFree = 0, freeNamed = 0, nOut = 0,
-        outRight = 0, wrongConf = 0;
+        outRight = 0, wrongConf = 0, wrongVerdictConf = 0;
     std::vector<double> sizeErr, onsetErr, wall;
     for (const auto* o : v) {
         wall.push_back(o->wall_seconds);
         wrongConf += o->wrong_confident;
+        wrongVerdictConf += o->wrong_verdict_confident;
         if (o->kind == "in_catalog") {
             ++nIn;
             inRight += o->right;
@@ -135,6 +136,8 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
     std::printf("effect-free + parameter-only, named %s   (target <= 0.05, upper bound stated)\n", rate(freeNamed, nFree).c_str());
     std::printf("out-of-catalog, unexplained/<=0.5   %s   (target >= 0.80)\n", rate(outRight, nOut).c_str());
     std::printf("all, wrong name with conf >= 0.95   %s   (target <= 0.02)\n", rate(wrongConf, static_cast<int>(v.size())).c_str());
+    std::printf("all, any wrong verdict, conf >= 0.95 %s   (a confident none or recalibrate over a hidden effect too)\n",
+                rate(wrongVerdictConf, static_cast<int>(v.size())).c_str());
     // Issue 15's noise gate: the verdict per kind of truth.
     std::map<std::string, std::map<std::string, int>> byKind;
     int nNone = 0, noneNone = 0, outUnexpl = 0;

@@ -24,6 +24,7 @@ void setVerdict(TrialOutcome& o, const std::string& verdict, double confidence) 
     o.named = namesEffect(verdict);
     o.right = isRight(o.kind, o.expected, verdict, confidence);
     o.wrong_confident = o.named && verdict != o.expected && confidence >= 0.95;
+    o.wrong_verdict_confident = !o.right && confidence >= 0.95;
 }
 
 // The verdict, its BIC-only and Ljung-Box-only readings, and the expected

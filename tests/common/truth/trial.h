@@ -35,6 +35,9 @@ struct TrialOutcome {
     bool right = false;            // verdict == expected (for out-of-catalog: unexplained, or nothing named above 0.5)
     bool named = false;            // the verdict names an effect
     bool wrong_confident = false;  // names a wrong effect with confidence >= 0.95
+    // Any wrong verdict with confidence >= 0.95: also a confident none or
+    // recalibrate over a hidden effect, which names nothing.
+    bool wrong_verdict_confident = false;
     double wall_seconds = 0;
     bool skipped = false;     // the path cannot make this truth (synthesize: no catalog effect)
     std::string verdict_bic;  // before the held-out check (the same fits: BIC alone)
