@@ -20,6 +20,16 @@ Param scalarParam(double si, const std::string& unit, const std::string& why) {
     p.origin = {"derived", why};
     return p;
 }
+// A neutral_zone law on `coordinate` of `joint` (model/force_laws.h): no
+// stiffness inside +/- width_deg, k_end (|th| - w)^2 beyond, undamped.
+void addNeutralZone(ModelSpec& m, const std::string& joint, const std::string& coordinate, double width_deg, double k_end,
+                    const std::string& why) {
+    m.laws.push_back({joint, "neutral_zone", coordinate});
+    m.params[joint + ".nz_k"] = scalarParam(0, "N m/rad", why);
+    m.params[joint + ".nz_width"] = scalarParam(width_deg * kDeg, "rad", why);
+    m.params[joint + ".nz_k_end"] = scalarParam(k_end, "N m/rad^2", why);
+    m.params[joint + ".nz_c"] = scalarParam(0, "N m s/rad", why);
+}
 }  // namespace
 
 std::string findActiveMusclesProblem(const ModelSpec& m) {
@@ -66,11 +76,7 @@ std::vector<EffectParam> getUpperNonlinearParams() {
 
 void applyUpperNonlinear(ModelSpec& m, const std::string& joint, const std::vector<double>& v, const std::string& why) {
     for (const char* k : {".k55_pos", ".k55_neg"}) m.setParam(joint + k, m.params.at(joint + k).scalar() * v.at(0), {"derived", why});
-    m.laws.push_back({joint, "neutral_zone", ""});
-    m.params[joint + ".nz_k"] = scalarParam(0, "N m/rad", why);
-    m.params[joint + ".nz_width"] = scalarParam(v.at(1) * kDeg, "rad", why);
-    m.params[joint + ".nz_k_end"] = scalarParam(v.at(2), "N m/rad^2", why);
-    m.params[joint + ".nz_c"] = scalarParam(0, "N m s/rad", why);
+    addNeutralZone(m, joint, "", v.at(1), v.at(2), why);
 }
 
 std::string findSegmentStiffeningProblem(const ModelSpec& m, const std::string& axis) {
@@ -100,11 +106,7 @@ void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::ve
     const std::vector<const char*> ks = axis == "x" ? std::vector<const char*>{".k44"} : std::vector<const char*>{".k55_pos", ".k55_neg"};
     for (const auto& j : m.elements6) {
         for (const char* k : ks) m.setParam(j + k, m.params.at(j + k).scalar() * v.at(0), {"derived", why});
-        m.laws.push_back({j, "neutral_zone", axis == "x" ? "rotation_x" : ""});
-        m.params[j + ".nz_k"] = scalarParam(0, "N m/rad", why);
-        m.params[j + ".nz_width"] = scalarParam(v.at(1) * kDeg, "rad", why);
-        m.params[j + ".nz_k_end"] = scalarParam(v.at(2) * m.params.at(j + ".A").scalar(), "N m/rad^2", why);
-        m.params[j + ".nz_c"] = scalarParam(0, "N m s/rad", why);
+        addNeutralZone(m, j, axis == "x" ? "rotation_x" : "", v.at(1), v.at(2) * m.params.at(j + ".A").scalar(), why);
     }
 }
 

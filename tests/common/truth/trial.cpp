@@ -118,6 +118,20 @@ Trace simulateCatalog(const CaseSpec& cs, const BaseDrive& drive, const Mechanis
     return {s.t, s.get("hp_rotation").values, s.get("hn_moment").values};
 }
 
+namespace {
+// The outcome's truth record (truth.json) before the diagnosis.
+TrialOutcome startOutcome(const Mechanism& m, double rms_change, const NoiseModel& noise, const TrialRequest& rq) {
+    TrialOutcome o;
+    o.kind = m.kind;
+    o.expected = m.expected;
+    o.rms_change = rms_change;
+    nlohmann::json params = nlohmann::json::object();
+    for (const auto& [n, v] : m.params) params[n] = v;
+    o.truth = {{"mechanism", m.id}, {"kind", o.kind}, {"expected", o.expected}, {"parameters", params}, {"path", rq.path}, {"differs", m.differs}, {"rms_change", rms_change}, {"noise", toJson(noise)}, {"seed", rq.seed}, {"index", rq.index}};
+    return o;
+}
+}  // namespace
+
 bool isRight(const std::string& kind, const std::string& expected, const std::string& verdict, double confidence) {
     if (kind == "out_of_catalog") return !namesEffect(verdict) || confidence <= 0.5;
     return verdict == expected;
@@ -130,13 +144,7 @@ TrialOutcome runTrial(const CaseSpec& biosid, const TrialRequest& rq) {
     static const Trace nominal = solveBiosid(drive, {"none", "none", "none", {}, ""});
     const Draw d = drawBiosid(drive, rq.mechanism, g, nominal);
     const NoiseModel noise = drawNoise(rq.noise, g);
-    TrialOutcome o;
-    o.kind = d.mechanism.kind;
-    o.expected = d.mechanism.expected;
-    o.rms_change = d.rms_change;
-    nlohmann::json params = nlohmann::json::object();
-    for (const auto& [n, v] : d.mechanism.params) params[n] = v;
-    o.truth = {{"mechanism", d.mechanism.id}, {"kind", o.kind}, {"expected", o.expected}, {"parameters", params}, {"path", rq.path}, {"differs", d.mechanism.differs}, {"rms_change", d.rms_change}, {"noise", toJson(noise)}, {"seed", rq.seed}, {"index", rq.index}};
+    TrialOutcome o = startOutcome(d.mechanism, d.rms_change, noise, rq);
     Trace clean = d.clean;
     if (rq.path == "synthesize") {
         const bool catalog = d.mechanism.kind == "none" || (d.mechanism.kind == "in_catalog" && d.mechanism.id == d.mechanism.expected);
@@ -176,13 +184,9 @@ TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq) {
     static const VdtTrace nominal = solveVdt(model, pulse, {"none", "none", "none", {}, ""}, 1e-5, cs0.sim.t_end, every);
     const VdtDraw d = drawVdt(model, pulse, rq.mechanism, g, nominal);
     const NoiseModel noise = drawNoise(rq.noise, g);
-    TrialOutcome o;
-    o.kind = d.mechanism.kind;
-    o.expected = d.mechanism.expected;
-    o.rms_change = d.rms_change;
-    nlohmann::json params = nlohmann::json::object();
-    for (const auto& [n, v] : d.mechanism.params) params[n] = v;
-    o.truth = {{"case", cs0.id}, {"mechanism", d.mechanism.id}, {"kind", o.kind}, {"expected", o.expected}, {"parameters", params}, {"path", rq.path}, {"differs", d.mechanism.differs}, {"rms_change", d.rms_change}, {"attempts", d.attempts}, {"noise", toJson(noise)}, {"seed", rq.seed}, {"index", rq.index}};
+    TrialOutcome o = startOutcome(d.mechanism, d.rms_change, noise, rq);
+    o.truth["case"] = cs0.id;
+    o.truth["attempts"] = d.attempts;
     std::vector<double> az = d.clean.az;
     if (rq.path == "synthesize") {
         const bool catalog = d.mechanism.kind == "none" || d.mechanism.kind == "in_catalog";
