@@ -128,6 +128,28 @@ void readLawParams(const TomlTable& t, const std::string& type, const std::strin
     }
 }
 
+// One [[law]] table (the model's, or a variant's [[variant.NAME.add_law]]):
+// its joint, type, coordinate and all required parameters, into `params`
+// (which must not already hold a parameter of that joint and name).
+JointLawSpec readJointLaw(const TomlTable& l, const std::set<std::string>& jointNames, ParamMap& params) {
+    JointLawSpec ls;
+    ls.joint = l.str("joint");
+    ls.type = l.str("type");
+    if (!jointNames.count(ls.joint)) l.fail("joint", "'" + ls.joint + "' names no joint");
+    try {
+        findJointLaw(ls.type);
+    } catch (const std::invalid_argument& e) {
+        l.fail("type", e.what());
+    }
+    ls.coordinate = l.str("coordinate", false);
+    if (!ls.coordinate.empty() && ls.coordinate != "rotation_x" && ls.coordinate != "rotation_z")
+        l.fail("coordinate", "'" + ls.coordinate + "'; expected rotation_x or rotation_z (a bushing6's phi_x or phi_z), or none");
+    if (!ls.coordinate.empty() && findJointLaw(ls.type).coordinate != "rotation")
+        l.fail("coordinate", "a " + ls.coordinate + " needs a rotation law; " + ls.type + " acts on a translation");
+    readLawParams(l, ls.type, ls.joint, params, true, {"joint", "type", "description", "coordinate"});
+    return ls;
+}
+
 // [muscle_active] (model/muscle_hill.h): the contractile element of every
 // muscle, "muscle.active.<key>"; `enabled` 0 builds the passive muscles
 // alone. [initial_state] equilibrium = 1: start from the static equilibrium
@@ -327,24 +349,8 @@ ModelSpec loadModel(const std::string& path) {
         names.insert(bs.name);
         m.bodies.push_back(bs);
     }
-    for (const TomlTable& l : top.arrayOfTables("law", false)) {
-        JointLawSpec ls;
-        ls.joint = l.str("joint");
-        ls.type = l.str("type");
-        if (!jointNames.count(ls.joint)) l.fail("joint", "'" + ls.joint + "' names no joint");
-        try {
-            findJointLaw(ls.type);
-        } catch (const std::invalid_argument& e) {
-            l.fail("type", e.what());
-        }
-        ls.coordinate = l.str("coordinate", false);
-        if (!ls.coordinate.empty() && ls.coordinate != "rotation_x" && ls.coordinate != "rotation_z")
-            l.fail("coordinate", "'" + ls.coordinate + "'; expected rotation_x or rotation_z (a bushing6's phi_x or phi_z), or none");
-        if (!ls.coordinate.empty() && findJointLaw(ls.type).coordinate != "rotation")
-            l.fail("coordinate", "a " + ls.coordinate + " needs a rotation law; " + ls.type + " acts on a translation");
-        readLawParams(l, ls.type, ls.joint, m.params, true, {"joint", "type", "description", "coordinate"});
-        m.laws.push_back(ls);
-    }
+    for (const TomlTable& l : top.arrayOfTables("law", false))
+        m.laws.push_back(readJointLaw(l, jointNames, m.params));
     readSpatialParts(top, m, jointNames, names);
     return m;
 }
@@ -416,7 +422,8 @@ std::vector<std::string> splitList(const std::string& s) {
 
 // [[...free]] under t ([diagnosis] or a variant): the parameters a fit may
 // change, each a scale on nominal values or a value in the parameters' unit.
-std::vector<FreeParamSpec> readFreeParams(const TomlTable& t, const CaseSpec& cs) {
+// `extra`: parameters a variant's added laws bring (they may be free too).
+std::vector<FreeParamSpec> readFreeParams(const TomlTable& t, const CaseSpec& cs, const ParamMap& extra = {}) {
     std::vector<FreeParamSpec> out;
     for (const TomlTable& f : t.arrayOfTables("free", false)) {
         f.allowOnly({"name", "mode", "params", "lo", "hi"});
@@ -426,10 +433,13 @@ std::vector<FreeParamSpec> readFreeParams(const TomlTable& t, const CaseSpec& cs
         fp.params = splitList(f.str("params"));
         if (fp.params.empty()) f.fail("params", "empty; expected a comma-separated list of model parameters");
         for (const auto& p : fp.params) {
-            const auto it = cs.model.params.find(p);
-            if (it == cs.model.params.end() || it->second.value.size() != 1)
-                f.fail("params", "'" + p + "' is not a scalar parameter of model " + cs.model.id);
-            fp.si_unit = it->second.si_unit;
+            const Param* found = nullptr;
+            if (const auto it = cs.model.params.find(p); it != cs.model.params.end()) found = &it->second;
+            if (const auto it = extra.find(p); !found && it != extra.end()) found = &it->second;
+            if (!found || found->value.size() != 1)
+                f.fail("params", "'" + p + "' is not a scalar parameter of model " + cs.model.id +
+                                     (extra.empty() ? "" : " or of this variant's added laws"));
+            fp.si_unit = found->si_unit;
         }
         if (fp.mode == "scale") {
             fp.lo = f.num("lo");
@@ -894,14 +904,29 @@ CaseSpec loadCase(const std::string& case_dir) {
         const TomlTable vt = top.sub("variant");
         for (const auto& name : vt.keys()) {
             const TomlTable v = vt.sub(name);
-            v.allowOnly({"description", "set", "law", "lock", "unlock", "params", "free"});
+            v.allowOnly({"description", "set", "law", "add_law", "lock", "unlock", "params", "free"});
             VariantSpec vs;
             vs.name = name;
             vs.description = v.str("description");
             vs.lock = v.strings("lock");
             vs.unlock = v.strings("unlock");
             vs.params_file = v.str("params", false);
-            vs.free = readFreeParams(v, cs);
+            // [[variant.NAME.add_law]]: laws this variant adds to the model's,
+            // read as the model's [[law]] (one law per joint and parameter
+            // name, the model's own laws included). Read before the free
+            // parameters so that those may name the added laws' parameters.
+            {
+                std::set<std::string> jointNames;
+                for (const auto& b : cs.model.bodies) jointNames.insert(b.joint_name);
+                ParamMap all = cs.model.params;
+                for (const TomlTable& l : v.arrayOfTables("add_law", false)) {
+                    const ParamMap before = all;
+                    vs.laws.push_back(readJointLaw(l, jointNames, all));
+                    for (const auto& [k, p] : all)
+                        if (!before.count(k)) vs.law_params[k] = p;
+                }
+            }
+            vs.free = readFreeParams(v, cs, vs.law_params);
             for (const auto* list : {&vs.lock, &vs.unlock})
                 for (const auto& jc : *list) {
                     const auto dot = jc.rfind('.');
@@ -914,12 +939,18 @@ CaseSpec loadCase(const std::string& case_dir) {
                 }
             if (v.has("set")) {
                 const TomlTable s = v.sub("set");
+                ModelSpec withLaws = cs.model;  // the added laws' ranges apply to their parameters
+                withLaws.laws.insert(withLaws.laws.end(), vs.laws.begin(), vs.laws.end());
                 for (const auto& pname : s.keys()) {
-                    const auto it = cs.model.params.find(pname);
-                    if (it == cs.model.params.end())
-                        s.fail(pname, "names no parameter of model " + cs.model.id);
+                    auto it = cs.model.params.find(pname);
+                    if (it == cs.model.params.end()) {
+                        it = vs.law_params.find(pname);
+                        if (it == vs.law_params.end())
+                            s.fail(pname, "names no parameter of model " + cs.model.id +
+                                              (vs.laws.empty() ? "" : " or of this variant's added laws"));
+                    }
                     vs.set[pname] = readParam(s, pname, it->second.si_unit, it->second.value.size());
-                    const std::string range = paramRangeProblem(cs.model, pname, vs.set[pname].value);
+                    const std::string range = paramRangeProblem(withLaws, pname, vs.set[pname].value);
                     if (!range.empty())
                         s.fail(pname, "is " + formatSi(vs.set[pname].value, it->second.si_unit) + " in SI; " + range);
                 }

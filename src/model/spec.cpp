@@ -110,6 +110,8 @@ ModelSpec CaseSpec::modelFor(const std::string& variant_name) const {
         coordinate(jc, b, what);
         b->locked.erase(std::remove(b->locked.begin(), b->locked.end(), what), b->locked.end());
     }
+    for (const auto& l : v.laws) m.laws.push_back(l);
+    for (const auto& [name, p] : v.law_params) m.params[name] = p;
     for (const auto& [name, p] : v.set) {
         if (!m.params.count(name))
             throw std::invalid_argument(path + ": variant '" + variant_name +

@@ -279,6 +279,11 @@ struct VariantSpec {
     // [[diagnosis.free]] when it is calibrated (e.g. the active muscles'
     // bracing level and reflex delay, which the passive variants lack).
     std::vector<FreeParamSpec> free;
+    // [[variant.NAME.add_law]]: joint laws this variant adds to the model's
+    // (e.g. a neutral zone on every level), and their parameters as read;
+    // `set` and a parameter-set file may change these like any other.
+    std::vector<JointLawSpec> laws;
+    std::map<std::string, Param> law_params;
 };
 
 struct SimulationSettings {

@@ -492,9 +492,18 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
         if (!v.ok) continue;
         if (!v.variant.empty()) {
             const VariantSpec& vs = cs.variant(v.variant);
-            if (!vs.set.empty()) {
+            if (!vs.laws.empty()) {
+                std::string laws;
+                for (const auto& l : vs.laws)
+                    laws += (laws.empty() ? "" : ", ") + l.type + " on " + l.joint +
+                            (l.coordinate.empty() ? "" : " (" + l.coordinate + ")");
+                h << "<p>Laws this variant adds to the model: " << esc(laws) << " (their parameters below).</p>\n";
+            }
+            ParamMap changed = vs.law_params;  // what the variant adds, then what it sets
+            for (const auto& [name, p] : vs.set) changed[name] = p;
+            if (!changed.empty()) {
                 h << "<table><tr><th>parameter changed</th><th>value</th><th>origin</th><th>source</th></tr>\n";
-                for (const auto& [name, p] : vs.set) {
+                for (const auto& [name, p] : changed) {
                     std::string vals;
                     double scale = 1;
                     try {

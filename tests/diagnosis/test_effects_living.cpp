@@ -2,6 +2,7 @@
 // on seed 002's 10-body model of the NBDL 15 g case.
 // Project headers first (glibc's si_value macro, see tests/sim/test_biosid_energy.cpp).
 #include "diagnose/effects.h"
+#include "diagnose/effects_living.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
 #include "model/drive.h"
@@ -11,6 +12,12 @@
 #include <Simbody.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include <unistd.h>
 
 namespace neckval {
 namespace {
@@ -89,6 +96,59 @@ TEST(EffectsLiving, SegmentEndStiffeningActsOnTheCasesBendingAxisAtEveryLevel) {
     // Without a bending axis the effect does not apply (the NBDL cases state none).
     findEffectParams("segment_end_stiffening", frontal(), frontal().modelFor("baseline"), &why);
     EXPECT_EQ(why, "no [diagnosis] bending_axis");
+}
+
+// The same mechanism written as data: a variant of a copy of the Kang side
+// case whose [[variant.NAME.add_law]] tables and set give each level's k44
+// times 0.5 and a neutral_zone on phi_x (zone 5 deg, k_end 1e4 A_j). The
+// case file's path (spec_io, CaseSpec::modelFor) must build the model the
+// effect's code builds: the same laws on the same coordinates and the same
+// parameter values (to 1e-9 relative: the decimal values of the TOML text).
+TEST(EffectsLiving, SegmentEndStiffeningWrittenAsVariantLawsIsTheSameModel) {
+    namespace fs = std::filesystem;
+    const fs::path src = fs::path(NECKVAL_SOURCE_DIR);
+    const fs::path root = fs::temp_directory_path() / ("neckval_add_law_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    fs::create_directories(root / "cases");
+    fs::copy(src / "cases" / "kang2018-side", root / "cases" / "kang2018-side", fs::copy_options::recursive);
+    fs::copy(src / "models", root / "models", fs::copy_options::recursive);
+    fs::copy(src / "params", root / "params", fs::copy_options::recursive);
+    const std::vector<std::pair<std::string, double>> levels = {{"C7T1", 1.98}, {"C6C7", 1.84}, {"C5C6", 1.51}, {"C4C5", 1.27}, {"C3C4", 1.38}, {"C2C3", 1.0}, {"C1C2", 2.31}, {"C0C1", 3.11}};
+    std::ostringstream v;
+    v << "\n[variant.stiff_as_data]\ndescription = \"test\"\n[variant.stiff_as_data.set]\n";
+    const std::string o = "kind = \"assumed\", source = \"test\"";
+    for (const auto& [j, a] : levels) v << "\"" << j << ".k44\" = { value = " << 0.5 * 171.9 << ", unit = \"N m/rad\", " << o << " }\n";
+    for (const auto& [j, a] : levels)
+        v << "[[variant.stiff_as_data.add_law]]\njoint = \"" << j << "\"\ntype = \"neutral_zone\"\ncoordinate = \"rotation_x\"\n"
+          << "nz_k = { value = 0, unit = \"N m/rad\", " << o << " }\nnz_width = { value = 5, unit = \"deg\", " << o << " }\n"
+          << "nz_k_end = { value = " << 1e4 * a << ", unit = \"N m/rad^2\", " << o << " }\nnz_c = { value = 0, unit = \"N m s/rad\", " << o << " }\n";
+    // The variant goes before the case's first [[xy_plot]] (a TOML array of
+    // tables after it would belong to the last table opened).
+    const fs::path file = root / "cases" / "kang2018-side" / "case.toml";
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    text.insert(text.find("\n[[xy_plot]]"), v.str());
+    std::ofstream(file) << text;
+    const CaseSpec cs = loadCase((root / "cases" / "kang2018-side").string());
+    fs::remove_all(root);
+
+    ModelSpec byEffect = cs.modelFor("passive");
+    applySegmentStiffening(byEffect, "x", {0.5, 5.0, 1e4}, "test");
+    const ModelSpec byData = cs.modelFor("stiff_as_data");
+    ASSERT_EQ(byData.laws.size(), byEffect.laws.size());
+    for (size_t i = 0; i < byData.laws.size(); ++i) {
+        EXPECT_EQ(byData.laws[i].joint, byEffect.laws[i].joint);
+        EXPECT_EQ(byData.laws[i].type, byEffect.laws[i].type);
+        EXPECT_EQ(byData.laws[i].coordinate, byEffect.laws[i].coordinate);
+    }
+    // passive sets muscle.k, T2.axis and the equilibrium; the data variant
+    // does not, so compare the parameters the stiffening concerns.
+    for (const auto& [j, a] : levels)
+        for (const char* k : {".k44", ".k55_pos", ".nz_k", ".nz_width", ".nz_k_end", ".nz_c"}) {
+            const double x = byData.params.at(j + k).scalar(), y = byEffect.params.at(j + k).scalar();
+            EXPECT_NEAR(x, y, 1e-9 * std::max(1.0, std::abs(y))) << j << k;
+        }
 }
 
 TEST(EffectsLiving, ActiveMusclesSetsTheExcitation) {

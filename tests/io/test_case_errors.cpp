@@ -167,6 +167,28 @@ TEST_F(CaseErrors, UnknownVariantJointLawKey) {
     EXPECT_HAS(m, "kl1");  // the list of what is expected
 }
 
+// [[variant.NAME.add_law]] is read as the model's [[law]]: a joint the model
+// lacks, and a second law whose parameters a joint's law already has.
+TEST_F(CaseErrors, VariantAddedLawOnUnknownJointOrTwiceOnAJoint) {
+    const std::string o = "kind = \"assumed\", source = \"test\"";
+    const std::string law = "type = \"linear_torsion_spring\"\ntorsion_k = { value = 1, unit = \"N m/rad\", " + o + " }\n";
+    const int line = edit(casePath_, "[variant.sim2]", "[[variant.sim1.add_law]]\njoint = \"XX\"\n" + law + "\n[variant.sim2]") + 1;
+    const std::string m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "variant.sim1.add_law[0].joint: 'XX' names no joint");
+}
+
+TEST_F(CaseErrors, VariantAddedLawThatRepeatsAJointsLaw) {
+    // HN already has a nine_parameter law (models/biosid-hnp.toml): its kl1 again.
+    const std::string o = "kind = \"assumed\", source = \"test\"";
+    std::string nine;
+    for (const char* k : {"kl1", "kl2"}) nine += std::string(k) + " = { value = 2, unit = \"N m/deg\", " + o + " }\n";
+    const int line = edit(casePath_, "[variant.sim2]",
+                          "[[variant.sim1.add_law]]\njoint = \"HN\"\ntype = \"nine_parameter\"\n" + nine + "\n[variant.sim2]") +
+                     3;
+    const auto m = loadError();
+    EXPECT_HAS(m, at(casePath_, line) + "variant.sim1.add_law[0].kl1: 'HN.kl1' is already set by another law on joint HN");
+}
+
 TEST_F(CaseErrors, UnknownChannelQuantity) {
     const int line = edit(casePath_, "quantity = \"relative_angle\"", "quantity = \"relative_angel\"");
     const auto m = loadError();
