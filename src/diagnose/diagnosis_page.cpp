@@ -139,12 +139,21 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
     }
     h << "<p class=\"v\"><b>Verdict:</b> " << esc(r.verdict_text) << " (confidence " << fmt::format("{:.2f}", r.confidence)
       << esc(gate) << "; threshold " << r.threshold << ": " << esc(r.threshold_source) << ")</p>\n";
-    h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>" << esc(r.best_id)
-      << "</th><th>gain</th></tr>";
+    // When nothing beat the nominal model there is no "after": one column.
+    const bool nominalBest = r.best_id == "nominal";
+    if (nominalBest)
+        h << "<h2>Score (ISO/TS 18571 R)</h2><p>No model beat the nominal one: there is no after.</p>"
+             "<table><tr><th>channel</th><th>nominal</th></tr>";
+    else
+        h << "<h2>Score before and after (ISO/TS 18571 R)</h2><table><tr><th>channel</th><th>nominal</th><th>"
+          << esc(r.best_id) << "</th><th>gain</th></tr>";
     for (size_t i = 0; i < r.score_before.size(); ++i) {
-        h << fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td></tr>", esc(r.score_before[i].first),
-                         r.score_before[i].second, r.score_after[i].second,
-                         r.score_after[i].second - r.score_before[i].second);
+        if (nominalBest)
+            h << fmt::format("<tr><td>{}</td><td>{:.3f}</td></tr>", esc(r.score_before[i].first), r.score_before[i].second);
+        else
+            h << fmt::format("<tr><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td></tr>",
+                             esc(r.score_before[i].first), r.score_before[i].second, r.score_after[i].second,
+                             r.score_after[i].second - r.score_before[i].second);
     }
     h << "</table>\n<h2>Ranked models</h2><table><tr><th>model</th><th>k</th><th>&Delta;BIC vs recalibrate</th><th>&Delta;AICc</th>"
          "<th>BIC weight</th><th>adds (% of RMS)</th><th>fitted parameters (95 % interval)</th><th>cause</th></tr>";
@@ -227,8 +236,10 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
         for (const auto& rc : ref)
             if (rc.first == name)
                 for (double v : rc.second) ry.push_back(v * k);
-        plotChannel(dir, name, cs.id + ": " + name + " before and after", name + " [" + ch->unit + "]", r.series_nominal.t,
-                    {{"nominal", a}, {r.best_id, bb}}, &rt, &ry, r.reference_label, {});
+        std::vector<std::pair<std::string, std::vector<double>>> curves = {{"nominal", a}};
+        if (!nominalBest) curves.push_back({r.best_id, bb});
+        plotChannel(dir, name, cs.id + ": " + name + (nominalBest ? "" : " before and after"), name + " [" + ch->unit + "]",
+                    r.series_nominal.t, curves, &rt, &ry, r.reference_label, {});
         h << "<a href=\"" << esc(name) << ".png\"><img src=\"" << esc(name) << ".png\" alt=\"" << esc(name) << "\"></a>";
     }
     h << "</p><p><a href=\"diagnosis.json\">diagnosis.json</a></p></body></html>\n";

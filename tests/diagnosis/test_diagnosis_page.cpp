@@ -67,6 +67,17 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     EXPECT_NE(s2.str().find("(confidence 0.32, decided by the BIC threshold against damping_ramp (BIC weight 0.43); threshold 0.75"),
               std::string::npos)
         << s2.str();
+
+    // Nothing beat the nominal model: one score column, not "nominal" twice.
+    r.best_id = "nominal";
+    r.score_after = r.score_before;
+    writeDiagnosisPage(r, cs, j, {}, {}, dir.string());
+    std::stringstream s3;
+    s3 << std::ifstream(dir / "diagnosis.html").rdbuf();
+    fs::remove_all(dir);
+    EXPECT_NE(s3.str().find("<tr><th>channel</th><th>nominal</th></tr><tr><td>hn_moment</td><td>0.612</td></tr>"), std::string::npos)
+        << s3.str();
+    EXPECT_EQ(s3.str().find("<th>nominal</th><th>nominal</th>"), std::string::npos);
 }
 
 }  // namespace
