@@ -1,6 +1,6 @@
 // neckval_truth_bench [--draws N] [--first I] [--seed S] [--jobs J] [--noise white,lab,digitised]
 //                     [--path independent,synthesize] [--mechanisms a,b,...] [--out FILE.jsonl] [--full]
-//                     [--no-held-out] [--case biosid|vdt-l7]
+//                     [--no-held-out] [--case biosid|vdt-l7|vdt-b9]
 // Issue 15 part 5: hidden-effect truths on BioSID from the independent path
 // (tests/common/truth: seed 003's equations by their own RK4, each
 // mechanism from its physical definition) and, for contrast, from the old
@@ -23,6 +23,10 @@
 // hand-derived torso-neck-head equations by their own RK4, diagnosed on
 // the default viscoelastic variant with head_accel_z compared), drawn from
 // listVdtMechanisms; the same summaries.
+// --case vdt-b9: VDT B9's (tests/common/truth/vdt_b9_truth.h: Lagrange's
+// equations by hand, a 3/8-rule RK4), diagnosed on table_4_2 with
+// head_accel_z, head_accel_x and head_rotation compared, drawn from
+// listB9Mechanisms.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -41,6 +45,7 @@
 #include "io/spec_io.h"
 #include "truth/biosid_truth.h"
 #include "truth/trial.h"
+#include "truth/vdt_b9_truth.h"
 #include "truth/vdt_truth.h"
 
 using namespace neckval;
@@ -60,10 +65,11 @@ std::vector<std::string> split(const std::string& s) {
 
 // Twice the effect-free and parameter-only draws per cycle: the false-alarm
 // rate needs them.
-std::vector<std::string> defaultMechanisms(bool vdt) {
+std::vector<std::string> defaultMechanisms(const std::string& caseName) {
     std::vector<std::string> m;
     for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
-        for (const auto& id : vdt ? listVdtMechanisms(k) : listMechanisms(k)) {
+        for (const auto& id : caseName == "vdt-b9" ? listB9Mechanisms(k) : caseName == "vdt-l7" ? listVdtMechanisms(k)
+                                                                                                : listMechanisms(k)) {
             m.push_back(id);
             if (std::string(k) == "none" || std::string(k) == "parameter_only") m.push_back(id);
         }
@@ -203,15 +209,16 @@ int main(int argc, char** argv) {
             else if (a == "--case") caseName = next();
             else throw std::invalid_argument("unknown option " + a + " (see the head of bench/truth_bench.cpp)");
         }
-        if (caseName != "biosid" && caseName != "vdt-l7") throw std::invalid_argument("--case is biosid or vdt-l7");
-        if (mechs.empty()) mechs = defaultMechanisms(caseName == "vdt-l7");
+        if (caseName != "biosid" && caseName != "vdt-l7" && caseName != "vdt-b9") throw std::invalid_argument("--case is biosid, vdt-l7 or vdt-b9");
+        if (mechs.empty()) mechs = defaultMechanisms(caseName);
         if (noises.empty() || mechs.empty() || paths.empty()) throw std::invalid_argument("empty --noise, --path or --mechanisms");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "neckval_truth_bench: error: %s\n", e.what());
         return 2;
     }
-    const bool vdt = caseName == "vdt-l7";
-    const CaseSpec theCase = loadCase(std::string(NECKVAL_SOURCE_DIR) + (vdt ? "/cases/vdt-10gz-l7" : "/cases/biosid-lateral-hnp"));
+    const bool vdt = caseName == "vdt-l7", b9 = caseName == "vdt-b9";
+    const CaseSpec theCase = loadCase(std::string(NECKVAL_SOURCE_DIR) + (b9 ? "/cases/vdt-10gz-b9" : vdt ? "/cases/vdt-10gz-l7"
+                                                                                                         : "/cases/biosid-lateral-hnp"));
     std::printf("truth bench: case %s, seed %lu, draws %d from %d, noise {", theCase.id.c_str(), seed, draws, first);
     for (const auto& n : noises) std::printf(" %s", n.c_str());
     std::printf(" }, paths {");
@@ -243,7 +250,8 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
         for (size_t k; (k = next++) < todo.size();) {
             try {
-                res[k] = vdt ? runVdtTrial(theCase, todo[k].rq) : runTrial(theCase, todo[k].rq);
+                res[k] = b9 ? runVdtB9Trial(theCase, todo[k].rq) : vdt ? runVdtTrial(theCase, todo[k].rq)
+                                                                       : runTrial(theCase, todo[k].rq);
             } catch (const std::exception& e) {
                 errors[k] = e.what();
             }

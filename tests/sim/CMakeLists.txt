@@ -3,6 +3,8 @@ neckval_add_test(test_biosid_energy test_biosid_energy.cpp LIBS neckval_sim neck
 neckval_add_test(test_biosid_independent test_biosid_independent.cpp LIBS neckval_sim neckval_io neckval_truth)
 # Issue 15: VDT L7's independent truth (hand-derived torso-neck-head equations, own RK4) against Simbody, its energy balance and the catalog (a few seconds).
 neckval_add_test(test_vdt_independent test_vdt_independent.cpp LIBS neckval_sim neckval_io neckval_truth_trial)
+# Issue 15: VDT B9's independent truth (Lagrange's equations by hand, a 3/8-rule RK4) against Simbody, its world-frame energy balance and the catalog (a few seconds).
+neckval_add_test(test_vdt_b9_independent test_vdt_b9_independent.cpp LIBS neckval_sim neckval_io neckval_truth_trial)
 # seed 002's 10-body model on the NBDL frontal case (joint load by hand, energy balance).
 neckval_add_test(test_dejager_energy test_dejager_energy.cpp LIBS neckval_sim neckval_io)
 neckval_add_test(test_energy_models test_energy_models.cpp LIBS neckval_io neckval_model)

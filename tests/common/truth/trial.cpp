@@ -1,5 +1,6 @@
 #include "truth/trial.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include "diagnose/fit.h"
 #include "io/spec_io.h"
 #include "truth/draw.h"
+#include "truth/vdt_b9_truth.h"
 #include "truth/vdt_truth.h"
 
 namespace neckval::truth {
@@ -201,6 +203,53 @@ TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq) {
     }
     const Reference ref = measure(d.clean.t, {{"head_accel_z", az}}, noise, g);
     const DiagnosisResult r = diagnoseBlind(cs0, ref, noise, rq, "truth_vdt_", o);
+    scoreDiagnosis(o, r, cs0, d.mechanism);
+    return o;
+}
+
+namespace {
+const char* const kB9Compared[] = {"head_accel_z", "head_accel_x", "head_rotation"};
+}
+
+CaseSpec asVdtB9Diagnosed(const CaseSpec& b9) {
+    CaseSpec cs = b9;
+    for (auto& c : cs.channels) c.compare = std::find(std::begin(kB9Compared), std::end(kB9Compared), c.name) != std::end(kB9Compared);
+    return cs;
+}
+
+std::vector<std::vector<double>> simulateCatalogVdtB9(const CaseSpec& b9, const BaseDrive& drive, const Mechanism& m) {
+    const Series s = simulateCatalogSeries(asVdtB9Diagnosed(b9), drive, m);
+    std::vector<std::vector<double>> out;
+    for (const char* c : kB9Compared) out.push_back(s.get(c).values);
+    return out;
+}
+
+TrialOutcome runVdtB9Trial(const CaseSpec& b9, const TrialRequest& rq) {
+    std::seed_seq seq{static_cast<unsigned long>(rq.seed), static_cast<unsigned long>(rq.index), 15ul, 9ul};
+    std::mt19937_64 g(seq);
+    const CaseSpec cs0 = asVdtB9Diagnosed(b9);
+    const ModelSpec model = cs0.modelFor(cs0.default_variant);
+    const VdtPulse pulse = loadVdtPulse(cs0);
+    const int every = static_cast<int>(std::lround(cs0.sim.output_dt / 1e-5));
+    static const B9Trace nominal = solveB9(model, pulse, {"none", "none", "none", {}, ""}, 0, 1e-5, cs0.sim.t_end, every);
+    const B9Draw d = drawB9(model, pulse, rq.mechanism, g, nominal);
+    const NoiseModel noise = drawNoise(rq.noise, g);
+    TrialOutcome o = startOutcome(d.mechanism, d.rms_change, noise, rq);
+    o.truth["case"] = cs0.id;
+    o.truth["attempts"] = d.attempts;
+    std::vector<std::vector<double>> ch = {d.clean.az, d.clean.ax, d.clean.rot};
+    if (rq.path == "synthesize") {
+        if (d.mechanism.kind != "none" && d.mechanism.kind != "in_catalog") {
+            o.skipped = true;
+            return o;
+        }
+        ch = simulateCatalogVdtB9(cs0, loadDrive(cs0), d.mechanism);
+        o.truth["differs"] = "the catalog's own effect and Simbody simulate(): the generator is among the candidates";
+    } else if (rq.path != "independent") {
+        throw std::invalid_argument("unknown truth path '" + rq.path + "' (independent, synthesize)");
+    }
+    const Reference ref = measure(d.clean.t, {{kB9Compared[0], ch[0]}, {kB9Compared[1], ch[1]}, {kB9Compared[2], ch[2]}}, noise, g);
+    const DiagnosisResult r = diagnoseBlind(cs0, ref, noise, rq, "truth_b9_", o);
     scoreDiagnosis(o, r, cs0, d.mechanism);
     return o;
 }

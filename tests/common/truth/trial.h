@@ -67,6 +67,17 @@ TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq);
 // The old path for VDT L7: the catalog's effect through simulateFull, head_accel_z [m/s^2].
 std::vector<double> simulateCatalogVdt(const CaseSpec& l7, const BaseDrive& drive, const Mechanism& m);
 
+// VDT B9 (cases/vdt-10gz-b9 as loaded): the case as it is diagnosed (its
+// default variant table_4_2; head_accel_z, head_accel_x and head_rotation
+// compared, what seed 000 sec. 4.1-4.2 reports measured for B9, as
+// bench/diagnosis_sweep's kCompared); a drawn truth from
+// truth/vdt_b9_truth.h, measured, diagnosed blind.
+CaseSpec asVdtB9Diagnosed(const CaseSpec& b9);
+TrialOutcome runVdtB9Trial(const CaseSpec& b9, const TrialRequest& rq);
+// The old path for VDT B9: the catalog's effect through simulateFull, the
+// three compared channels (SI: m/s^2, m/s^2, rad) in that order.
+std::vector<std::vector<double>> simulateCatalogVdtB9(const CaseSpec& b9, const BaseDrive& drive, const Mechanism& m);
+
 // The right-verdict rule alone (for tests of it).
 bool isRight(const std::string& kind, const std::string& expected, const std::string& verdict, double confidence);
 

@@ -307,49 +307,37 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const VdtTrac
     m.id = id;
     m.expected = id;
     m.kind = "in_catalog";
+    m.params = drawVdtSizes(id, g, nominal.slide, nominal.force);
     std::string d;
-    // L7's scoring interval is 0-250 ms: the catalog's onset bounds are 0.05-0.9 (decay) and 0.05-1.0 (ramp) of it.
     if (id == "none") {
         m.kind = "none";
         d = "the case's variant as written";
     } else if (id == "stiffness_decay") {
-        m.params = {{"t0", uni(g, 12.5, 225)}, {"ratio", logUni(g, 1e-3, 0.9)}, {"tau", logUni(g, 1, 40)}};
         d = "every elastic law (the slip's k1 x + k2 x|x|) scaled by r + (1 - r) exp(-(t - t0) / tau) after t0";
     } else if (id == "damping_ramp") {
-        m.params = {{"factor", logUni(g, 1.1, 10)}, {"t0", uni(g, 12.5, 250)}};
         d = "every linear damper (the slip's c1) c(t) = c0 (1 + (f - 1) min(t, t0) / t0)";
     } else if (id == "quadratic_damping") {
-        m.params = {{"c2", logUni(g, 1, 1e4)}};
         d = "c2 v|v| added to the slip's force";
     } else if (id == "time_offset") {
-        m.params = {{"dt", uni(g, -10, 10)}};
         d = "the response read at t - dt from the integrated truth, held before impact";
     } else if (id == "gravity_offset") {
         d = "the head sensor reads specific force (a - g: +1 g at rest), the model's channel is d2z/dt2";
     } else if (id == "scales") {
         m.kind = "parameter_only";
         m.expected = "recalibrate";
-        m.params = {{"stiffness", uni(g, 0.6, 1.6)}, {"damping", uni(g, 0.6, 1.6)}};
         d = "the slip's stiffness (k1, k2) and damping (c1) scaled (the case's free scales): a recalibration";
     } else if (id == "added_head_mass") {
         m.kind = "parameter_only";
         m.expected = "recalibrate";
-        m.params = {{"mass", logUni(g, 0.05, 2)}, {"dx", uni(g, -50, 50)}};
         d = "a second particle on the head's x axis; with L7's rotations locked M x'' = -M c g0 - F(x, x'), so it is "
             "exactly k1, k2, c1 scaled by M / (M + dm): a recalibration (test_hidden_effects' Mimicry closed form)";
     } else if (id == "coulomb_friction") {
         m.kind = "out_of_catalog";
         m.expected = "unexplained";
-        m.params = {{"force", peakAbs(nominal.force) * logUni(g, 0.01, 0.1)}};
         d = "dry friction F tanh(v / 5 mm/s) on the slip (no catalog effect)";
     } else if (id == "slip_stop") {
         m.kind = "out_of_catalog";
         m.expected = "unexplained";
-        // The stop at 60-90 % of the nominal peak compression, 0.5-5 times the secant stiffness there.
-        double xPk = 0, fPk = 0;
-        for (size_t k = 0; k < nominal.slide.size(); ++k)
-            if (-nominal.slide[k] > xPk) xPk = -nominal.slide[k], fPk = nominal.force[k];
-        m.params = {{"depth", xPk * 1e3 * uni(g, 0.6, 0.9)}, {"k", (xPk > 0 ? fPk / xPk : 1e4) * logUni(g, 0.5, 5)}};
         d = "a linear compression stop on the slip beyond a depth (the neck bottoming out; no catalog effect)";
     } else if (id == "rotation_free") {
         m.kind = "out_of_catalog";
@@ -365,6 +353,26 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const VdtTrac
 }
 
 }  // namespace
+
+std::vector<std::pair<std::string, double>> drawVdtSizes(const std::string& id, std::mt19937_64& g,
+                                                         const std::vector<double>& slide,
+                                                         const std::vector<double>& force) {
+    if (id == "stiffness_decay") return {{"t0", uni(g, 12.5, 225)}, {"ratio", logUni(g, 1e-3, 0.9)}, {"tau", logUni(g, 1, 40)}};
+    if (id == "damping_ramp") return {{"factor", logUni(g, 1.1, 10)}, {"t0", uni(g, 12.5, 250)}};
+    if (id == "quadratic_damping") return {{"c2", logUni(g, 1, 1e4)}};
+    if (id == "time_offset") return {{"dt", uni(g, -10, 10)}};
+    if (id == "scales") return {{"stiffness", uni(g, 0.6, 1.6)}, {"damping", uni(g, 0.6, 1.6)}};
+    if (id == "added_head_mass") return {{"mass", logUni(g, 0.05, 2)}, {"dx", uni(g, -50, 50)}};
+    if (id == "coulomb_friction") return {{"force", peakAbs(force) * logUni(g, 0.01, 0.1)}};
+    if (id == "slip_stop") {
+        // The stop at 60-90 % of the nominal peak compression, 0.5-5 times the secant stiffness there.
+        double xPk = 0, fPk = 0;
+        for (size_t k = 0; k < slide.size(); ++k)
+            if (-slide[k] > xPk) xPk = -slide[k], fPk = force[k];
+        return {{"depth", xPk * 1e3 * uni(g, 0.6, 0.9)}, {"k", (xPk > 0 ? fPk / xPk : 1e4) * logUni(g, 0.5, 5)}};
+    }
+    return {};
+}
 
 double VdtPulse::accel(double x) const {
     if (x <= t.front()) return a.front();
@@ -462,12 +470,11 @@ VdtDraw drawVdt(const ModelSpec& model, const VdtPulse& pulse, const std::string
     VdtDraw d;
     const double tEnd = nominal.t.back();
     const int every = nominal.t.size() > 1 ? static_cast<int>(std::lround((nominal.t[1] - nominal.t[0]) / 1e-5)) : 10;
-    for (d.attempts = 1;; ++d.attempts) {
+    d.attempts = redrawVdt(id, min_rms, [&]() {
         d.mechanism = makeMechanism(id, g, nominal);
         d.clean = solveVdt(model, pulse, d.mechanism, 1e-5, tEnd, every);
-        d.rms_change = calcVdtRmsChange(d.clean, nominal);
-        if (id == "none" || d.rms_change >= min_rms || d.attempts >= 30) break;
-    }
+        return d.rms_change = calcVdtRmsChange(d.clean, nominal);
+    });
     return d;
 }
 

@@ -53,6 +53,7 @@
 #pragma once
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/spec.h"
@@ -96,6 +97,23 @@ VdtTrace solveVdt(const ModelSpec& model, const VdtPulse& pulse, const Mechanism
 
 // RMS(a.az - b.az) / RMS(b.az): the change of the compared channel.
 double calcVdtRmsChange(const VdtTrace& a, const VdtTrace& b);
+
+// The sizes of the mechanisms the VDT L7 and B9 truths share, drawn over
+// the catalog's bounds on the VDT cases' 0-250 ms scoring interval (onsets
+// 0.05-0.9 and 0.05-1.0 of it; typed in here, not read from
+// diagnose/effects) or, for friction and the stop, relative to the
+// effect-free slip and force; empty for any other id (it draws nothing).
+std::vector<std::pair<std::string, double>> drawVdtSizes(const std::string& id, std::mt19937_64& g,
+                                                         const std::vector<double>& slide,
+                                                         const std::vector<double>& force);
+
+// Redraws: calls draw() (make a mechanism, solve it, return its RMS change)
+// until it returns >= min_rms, up to 30 times (once for "none"); returns the attempts.
+template <class F>
+int redrawVdt(const std::string& id, double min_rms, F draw) {
+    for (int a = 1;; ++a)
+        if (draw() >= min_rms || id == "none" || a >= 30) return a;
+}
 
 struct VdtDraw {
     Mechanism mechanism;
