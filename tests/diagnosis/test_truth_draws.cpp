@@ -29,6 +29,7 @@
 #include "truth/measure.h"
 #include "truth/trial.h"
 #include "truth/util.h"
+#include "truth/vdt_b9_truth.h"
 #include "truth/vdt_truth.h"
 
 namespace neckval::truth {
@@ -170,27 +171,27 @@ TEST(TruthDraws, FixedSeedSubset) {
     }
 }
 
-// One VDT L7 draw from the same seed (tests/common/truth/vdt_truth.h: the
-// hand-derived torso-neck-head equations by their own RK4; about 10 s):
-// mechanism seed % 11 of listVdtMechanisms' kinds in turn (seed 94718: 8,
-// dry friction on the slip, out of the catalog), the lab noise model. The
-// same two rare-event assertions as above; whether the verdict is right is
-// printed (bench/README.md has the measured rates).
-TEST(TruthDraws, VdtL7FixedSeedDraw) {
+// One fixed-seed draw of a VDT truth (the two tests below): mechanism
+// seed % N of the case's mechanism list (kinds in turn), the lab noise
+// model, diagnosed blind; the same two rare-event assertions as above;
+// whether the verdict is right is printed (bench/README.md has the rates).
+void checkVdtFixedSeedDraw(const std::string& benchCase, const std::string& caseDir,
+                           const std::vector<std::string>& (*list)(const std::string&),
+                           TrialOutcome (*run)(const CaseSpec&, const TrialRequest&)) {
     const char* env = std::getenv("NECKVAL_TRUTH_SEED");
     const unsigned long seed = env ? std::strtoul(env, nullptr, 10) : 94718ul;
     std::vector<std::string> all;
     for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
-        for (const auto& id : listVdtMechanisms(k)) all.push_back(id);
-    static const CaseSpec l7 = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-l7");
+        for (const auto& id : list(k)) all.push_back(id);
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/" + caseDir);
     TrialRequest rq;
     rq.index = 0;
     rq.seed = seed;
     rq.mechanism = all[seed % all.size()];
     rq.noise = "lab";
-    std::printf("VDT L7 truth seed %lu; rerun: build/bench/neckval_truth_bench --case vdt-l7 --seed %lu --draws 1 --mechanisms %s\n",
-                seed, seed, rq.mechanism.c_str());
-    const TrialOutcome o = runVdtTrial(l7, rq);
+    std::printf("%s truth seed %lu; rerun: build/bench/neckval_truth_bench --case %s --seed %lu --draws 1 --mechanisms %s\n",
+                caseDir.c_str(), seed, benchCase.c_str(), seed, rq.mechanism.c_str());
+    const TrialOutcome o = run(cs, rq);
     SCOPED_TRACE("seed " + std::to_string(seed) + ": " + o.truth.dump());
     std::printf("  %s (RMS change %.1f %%) -> %s (confidence %.3f) %s\n", rq.mechanism.c_str(), 100 * o.rms_change,
                 o.verdict.c_str(), o.confidence, o.right ? "right" : "WRONG");
@@ -199,6 +200,18 @@ TEST(TruthDraws, VdtL7FixedSeedDraw) {
         EXPECT_FALSE(o.named) << o.verdict;
     }
 }
+
+// VDT L7 (tests/common/truth/vdt_truth.h: the hand-derived torso-neck-head
+// equations by their own RK4; about 10 s): seed 94718 draws mechanism 8 of
+// 11, dry friction on the slip, out of the catalog.
+TEST(TruthDraws, VdtL7FixedSeedDraw) { checkVdtFixedSeedDraw("vdt-l7", "vdt-10gz-l7", listVdtMechanisms, runVdtTrial); }
+
+// VDT B9 (tests/common/truth/vdt_b9_truth.h: Lagrange's equations of the
+// torso-neck-head system by their own 3/8-rule RK4; 12 s of CPU, 19-40 s
+// wall on a loaded machine), diagnosed on table_4_2 with head_accel_z, head_accel_x and
+// head_rotation compared: seed 94718 draws mechanism 2 of 12,
+// velocity-squared damping on the slip, in the catalog.
+TEST(TruthDraws, VdtB9FixedSeedDraw) { checkVdtFixedSeedDraw("vdt-b9", "vdt-10gz-b9", listB9Mechanisms, runVdtB9Trial); }
 
 }  // namespace
 }  // namespace neckval::truth
