@@ -29,6 +29,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -96,6 +97,13 @@ TEST(VdtB9Independent, EffectFreeMatchesSimbody) {
         EXPECT_GT(peakAbs(tr.rot), 0.1 * kDeg) << variant;
         EXPECT_GT(peakAbs(tr.slide), 1e-3) << variant;
     }
+}
+
+// The time_varying variants' c(t) and NPs1(t) are not in the truth's
+// equations: it refuses them instead of solving them as constants.
+TEST(VdtB9Independent, RefusesTimeVaryingLaws) {
+    const VdtPulse pulse = loadVdtPulse(b9());
+    EXPECT_THROW(solveB9(b9().modelFor("time_varying"), pulse, kNone), std::invalid_argument);
 }
 
 // The truth's own equations, every coordinate free (table_4_1), driven by

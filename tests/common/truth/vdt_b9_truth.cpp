@@ -16,6 +16,9 @@ double paramOf(const ModelSpec& m, const std::string& name, double fallback = NA
         if (std::isnan(fallback)) throw std::invalid_argument("vdt b9 truth: the model has no parameter '" + name + "'");
         return fallback;
     }
+    // The equations read constant laws: a variant's c(t) or NPs1(t) (time_varying*) is not derived here.
+    if (it->second.of_time && it->second.of_time->kind != "constant")
+        throw std::invalid_argument("vdt b9 truth: '" + name + "' varies in time (a time_varying variant); only constant laws are derived");
     return it->second.value.at(0);
 }
 const std::vector<double>& vectorOf(const ModelSpec& m, const std::string& name) {
