@@ -77,6 +77,24 @@ bool hasLawAt(const EffectContext& c, const std::string& type) {
     return false;
 }
 
+// The effect joints with a rotation law that has a damping parameter, and
+// the coordinate it acts on (once per joint and coordinate).
+std::vector<std::pair<std::string, std::string>> dampedRotationJoints(const EffectContext& c) {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const auto& j : c.joints)
+        for (const auto& l : c.base.laws) {
+            if (l.joint != j || findJointLaw(l.type).coordinate != "rotation") continue;
+            // A locked rotation (VDT L7's) has nothing to damp.
+            const BodySpec* b = c.base.bodyByJoint(j);
+            if (b && std::find(b->locked.begin(), b->locked.end(), "rotation") != b->locked.end()) continue;
+            bool damped = false;
+            for (const auto& info : findJointLaw(l.type).params) damped |= info.role == ParamRole::damping;
+            const std::pair<std::string, std::string> jc{j, l.coordinate};
+            if (damped && std::find(out.begin(), out.end(), jc) == out.end()) out.push_back(jc);
+        }
+    return out;
+}
+
 // The effect joints whose (first) law is a nine_parameter law.
 std::vector<std::string> nineParameterJoints(const EffectContext& c) {
     std::vector<std::string> out;
@@ -165,6 +183,19 @@ std::vector<EffectInfo> makeCatalog() {
              for (const auto& j : x.joints)
                  if (out.model.params.count(j + ".slip_c2"))
                      setLaw(out.model, j + ".slip_c2", v.at(0), "effect quadratic_damping"); }, ""});
+    // The rotational form, on every effect joint with a damped rotation law
+    // (issue 15: a pin's v|v| damping read as damping_ramp+stiffness_decay
+    // when the catalog offered c2 on slip joints only). One c2 for all of
+    // them, as the slip form; added as a law beside the joint's own.
+    put({"rotational_quadratic_damping", "rotational damping grows with speed (c2 om|om|)", "velocity-squared damping at a pin joint: resistance that grows with the rate of bending (the rotational form of seed 000's SPDAMP c2)", "a rotation joint law with damping", {param("c2", "N m s^2/rad^2", "quadratic viscous coefficient", 1e-3, 1e4, true, NAN, 0.0, Role::size)}, [](const EffectContext& x) { return dampedRotationJoints(x).empty() ? "no rotation joint law with damping" : ""; }, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
+             for (const auto& [j, coordinate] : dampedRotationJoints(x)) {
+                 out.model.laws.push_back({j, "quadratic_rotational_damping", coordinate});
+                 Param c2;
+                 c2.value = {v.at(0)};
+                 c2.unit = c2.si_unit = "N m s^2/rad^2";
+                 c2.origin = {"derived", "effect rotational_quadratic_damping"};
+                 out.model.params[j + ".rot_c2"] = c2;
+             } }, ""});
     put({"added_head_mass", "extra mass on the head (helmet, goggles)", "the head carries mass the model lacks, shifting its centre of gravity", "a head body", {param("mass", "kg", "added mass", 0.05, 2.0, true, 0.5, 0.0, Role::size), param("dx", "mm", "its offset from the head cg along the head's x axis", -50.0, 50.0, false, 0.0, NAN, Role::shape)}, [](const EffectContext& x) {
              bool found = false;
              for (const auto& b : x.base.bodies) found |= b.name == x.cs.diagnosis.head_body;

@@ -132,6 +132,10 @@ double calcTorsionSpringTorque(const TorsionSpringParams& p, double th, double o
 
 double calcTorsionSpringElasticEnergy(const TorsionSpringParams& p, double th) { return 0.5 * p.k * th * th; }
 
+double calcQuadraticRotDampingTorque(const QuadraticRotDampingParams& p, double, double om) {
+    return p.c2 * om * std::abs(om);
+}
+
 double calcNeutralZoneElasticTorque(const NeutralZoneParams& p, double th) {
     const double e = std::max(0.0, std::abs(th) - p.w);
     return p.k * th + p.k_end * sgn(th) * e * e;
@@ -298,6 +302,15 @@ std::vector<JointLawInfo> makeJointLawTable() {
                      {&TorsionSpringParams::c, "torsion_c", "N m s/rad", "torsional damping", false, Bd::non_negative,
                       Ro::damping}})
                     .make(calcTorsionSpringTorque, calcTorsionSpringElasticEnergy, calcTorsionSpringElasticTorque));
+
+    t.push_back(LawBuilder<QuadraticRotDampingParams>(
+                    "quadratic_rotational_damping", "rotation",
+                    "velocity-squared damping c2 om|om|, no stiffness (added beside a joint's own law)", "seed 000 SPDAMP c2, rotational",
+                    {{&QuadraticRotDampingParams::c2, "rot_c2", "N m s^2/rad^2", "quadratic viscous coefficient (c2 om|om|)", true,
+                      Bd::non_negative, Ro::damping}})
+                    .make(
+                        calcQuadraticRotDampingTorque, [](const QuadraticRotDampingParams&, double) { return 0.0; },
+                        [](const QuadraticRotDampingParams&, double) { return 0.0; }));
 
     t.push_back(LawBuilder<NeutralZoneParams>(
                     "neutral_zone", "rotation",

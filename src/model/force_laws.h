@@ -116,6 +116,18 @@ double calcTorsionSpringTorque(const TorsionSpringParams& p, double th, double o
 double calcTorsionSpringElasticTorque(const TorsionSpringParams& p, double th);
 double calcTorsionSpringElasticEnergy(const TorsionSpringParams& p, double th);
 
+// Velocity-squared rotational damping, tau = c2 om|om|: the drag of a
+// joint whose resistance grows with its speed (fluid, tissue squeezed at a
+// rate), the rotational form of seed 000's SPDAMP c2 v|v|. It has no
+// stiffness and stores no energy: added on a joint beside its own law (the
+// torques of a joint's laws add), it only dissipates, c2 |om|^3 >= 0.
+// Closed form on a free spin: I om' = -c2 om|om| gives
+// om(t) = om0 / (1 + c2 om0 t / I) (tests/model).
+struct QuadraticRotDampingParams {
+    double c2 = 0;  // N m s^2/rad^2
+};
+double calcQuadraticRotDampingTorque(const QuadraticRotDampingParams& p, double th, double om);
+
 // Neutral zone with end-range stiffening, the sigmoidal shape seed 002's
 // Discussion gives for motion segments and the occipito-atlanto-axial
 // complex (its refs 29, 33, 34): low resistance about the neutral position,

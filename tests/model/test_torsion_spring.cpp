@@ -7,6 +7,8 @@
 // neutral_zone on the same bob: inside its neutral zone it is the linear
 // spring (the same period); released beyond it, energy conservation gives
 // the bob's speed through th = 0 in closed form, omega = sqrt(2 U(th0) / I).
+// quadratic_rotational_damping alone on the bob's pin, spun at om0:
+// I om' = -c2 om|om| gives om(t) = om0 / (1 + c2 om0 t / I).
 // Project headers first: glibc <signal.h> defines the macro si_value.
 #include "io/spec_io.h"
 #include "model/builder.h"
@@ -139,6 +141,35 @@ TEST(NeutralZone, BeyondTheZoneEnergyGivesTheSpeedThroughZero) {
     // 1e-4 rad/s: sampling the flat peak every 0.5 ms misses by < 4e-6 rad/s;
     // k_end 10 % off moves omega by 0.01 rad/s, a torque of the wrong sign by far more.
     EXPECT_NEAR(peak, want, 1e-4);
+}
+
+TEST(QuadraticRotationalDamping, AFreeSpinSlowsAsTheClosedForm) {
+    const double c2 = 0.2, om0 = 5.0;  // N m s^2/rad^2, rad/s
+    const std::string path = (std::filesystem::temp_directory_path() / "neckval_quadratic_bob.toml").string();
+    std::ofstream(path) << bobModelWith("type = \"quadratic_rotational_damping\"\nrot_c2 = { value = " + std::to_string(c2) +
+                                        ", unit = \"N m s^2/rad^2\", kind = \"assumed\", source = \"test\" }\n");
+    const ModelSpec spec = loadModel(path);
+    std::filesystem::remove(path);
+    const BaseDrive still({0.0, 2.0}, {0.0, 0.0}, 1.0, 0.0, 1.0, 0.0);
+    SimbodyModel model(spec, still);
+    SimTK::State s0 = model.makeInitialState();
+    model.getSystem().getMatterSubsystem().getMobilizedBody(SimTK::MobilizedBodyIndex(2)).setOneU(s0, 0, om0);
+    SimTK::RungeKuttaMersonIntegrator integ(model.getSystem());
+    integ.setAccuracy(1e-10);
+    integ.initialize(s0);
+    ChannelSpec w;
+    w.name = "bob_speed";
+    w.quantity = "angular_velocity";
+    w.body = "bob";
+    w.relative_to = "base";
+    for (double t : {0.1, 0.5, 2.0}) {
+        for (int tries = 0; integ.getTime() < t - 1e-14 && tries < 10; ++tries) integ.stepTo(t);
+        const double want = om0 / (1 + c2 * om0 * t / kI);
+        // 1e-6 rad/s of 1-5 rad/s: the integrator at 1e-10; a linear damper
+        // of the same initial torque (c = c2 om0 = 1 N m s/rad) gives 4.11
+        // rad/s at 0.1 s against 4.18 and 0.19 against 1.69 at 2 s.
+        EXPECT_NEAR(model.calcChannel(integ.getState(), w), want, 1e-6) << "t = " << t;
+    }
 }
 
 }  // namespace

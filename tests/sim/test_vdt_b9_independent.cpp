@@ -124,7 +124,7 @@ TEST(VdtB9Independent, EnergyBalanceInTheWorldFrame) {
         {"damped", true, kNone},
         {"friction", true, {"out_of_catalog", "coulomb_friction", "", {{"force", 40}}, ""}},
         {"stop", true, {"out_of_catalog", "slip_stop", "", {{"depth", 3}, {"k", 5e5}}, ""}},
-        {"pin v|v|", true, {"out_of_catalog", "pin_quadratic_damping", "", {{"c2", 50}}, ""}},
+        {"pin v|v|", true, {"out_of_catalog", "rotational_quadratic_damping", "", {{"c2", 50}}, ""}},
         {"stiffness decay", true, {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.3}, {"tau", 10}}, ""}},
     };
     for (const auto& run : runs) {
@@ -171,7 +171,7 @@ TEST(VdtB9Independent, SameFormMechanismsAgreeWithTheCatalog) {
     const BaseDrive drive = loadDrive(b9());
     const CaseSpec cs = asVdtB9Diagnosed(b9());
     const ModelSpec m = cs.modelFor(cs.default_variant);
-    const std::vector<Mechanism> ms = {
+    std::vector<Mechanism> ms = {
         {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.4}, {"tau", 10}}, ""},
         {"in_catalog", "damping_ramp", "", {{"factor", 4}, {"t0", 100}}, ""},
         {"in_catalog", "quadratic_damping", "", {{"c2", 300}}, ""},
@@ -180,6 +180,9 @@ TEST(VdtB9Independent, SameFormMechanismsAgreeWithTheCatalog) {
         {"in_catalog", "added_head_mass", "", {{"mass", 1.0}, {"dx", 20}}, ""},
     };
     const B9Trace nominal = solveB9(m, pulse, kNone);
+    // The pin's v|v| damping (rotational_quadratic_damping: a law beside
+    // the flexure's), 5 x the flexure's linear damping torque at the peak rate.
+    ms.push_back({"in_catalog", "rotational_quadratic_damping", "", {{"c2", 5 * m.params.at("NP.c").value.at(0) / peakAbs(nominal.rate)}}, ""});
     for (const auto& mech : ms) {
         const B9Trace a = solveB9(m, pulse, mech);
         const auto b = simulateCatalogVdtB9(b9(), drive, mech);
@@ -209,7 +212,7 @@ TEST(VdtB9Independent, OutOfCatalogMechanismsAreVisible) {
         {"out_of_catalog", "coulomb_friction", "", {{"force", 0.05 * peakAbs(nominal.force)}}, ""},
         {"out_of_catalog", "slip_stop", "", {{"depth", 0.75 * xPk * 1e3}, {"k", 2 * fPk / xPk}}, ""},
         {"out_of_catalog", "head_neck_free", "", {{"factor", 0.07}}, ""},
-        {"out_of_catalog", "pin_quadratic_damping", "", {{"c2", 5 * cNP / peakAbs(nominal.rate)}}, ""},
+        {"in_catalog", "rotational_quadratic_damping", "", {{"c2", 5 * cNP / peakAbs(nominal.rate)}}, ""},
     };
     for (const auto& mech : ms) {
         const double c = calcB9RmsChange(solveB9(m, pulse, mech), nominal);

@@ -96,7 +96,7 @@ double torque(const Setup& s, bool hn, double t, double th, double om, const Anc
     double tau = elastic(s, hn, th, om, a) * stiffnessFactor(s, t) * (hn ? s.kScaleHN : s.kScaleNP);
     tau += kC * dampingFactor(s, t) * om;
     if (s.id == "coulomb_friction") tau += s.m.param("torque") * std::tanh(om / 0.02);  // smoothed below 0.02 rad/s
-    if (s.id == "quadratic_damping_pin") tau += s.m.param("c2") * om * std::abs(om);
+    if (s.id == "rotational_quadratic_damping") tau += s.m.param("c2") * om * std::abs(om);
     if (hn && s.id == "joint_stop") {
         const double ex = std::abs(th) - s.m.param("angle") * kDeg;
         if (ex > 0) tau += sgn(th) * s.m.param("k") / kDeg * ex;
@@ -209,9 +209,9 @@ double Mechanism::param(const std::string& name) const {
 const std::vector<std::string>& listMechanisms(const std::string& kind) {
     static const std::map<std::string, std::vector<std::string>> m = {
         {"none", {"none"}},
-        {"in_catalog", {"stiffness_decay", "damping_ramp", "bilinear_stiffness", "hysteresis", "hysteresis_smooth", "added_head_mass", "time_offset", "upper_joint_compliance"}},
+        {"in_catalog", {"stiffness_decay", "damping_ramp", "bilinear_stiffness", "hysteresis", "hysteresis_smooth", "added_head_mass", "time_offset", "upper_joint_compliance", "rotational_quadratic_damping"}},
         {"parameter_only", {"scales"}},
-        {"out_of_catalog", {"coulomb_friction", "joint_stop", "quadratic_damping_pin", "head_inertia"}},
+        {"out_of_catalog", {"coulomb_friction", "joint_stop", "head_inertia"}},
     };
     const auto it = m.find(kind);
     if (it == m.end()) throw std::invalid_argument("unknown truth kind '" + kind + "'");

@@ -64,12 +64,13 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const Trace& 
         // HN carries about half of hp_rotation (two equal joints in series).
         m.params = {{"angle", 0.5 * peakAbs(nominal.hp) * 180 / M_PI * uni(g, 0.6, 0.9)}, {"k", logUni(g, 20, 200)}};
         d = "a stop on HN only, k_stop beyond the angle on top of sim2's law (the catalog's break acts on both joints)";
-    } else if (id == "quadratic_damping_pin") {
-        m.kind = "out_of_catalog";
-        m.expected = "unexplained";
+    } else if (id == "rotational_quadratic_damping") {
+        // In the catalog since 2026-12-24 (rotational_quadratic_damping, one
+        // c2 on every damped pin); out of it before.
+        m.expected = "rotational_quadratic_damping";
         // c2 om|om| equal to f times the linear term at 10 rad/s (about the peak relative rate).
         m.params = {{"c2", logUni(g, 0.3, 3) * 0.049 * 180 / M_PI / 10}};
-        d = "velocity-squared damping c2 om|om| on both pins (the catalog offers it on slip joints only)";
+        d = "velocity-squared damping c2 om|om| on both pins, added to the truth's own torque (the catalog adds a law beside sim2's)";
     } else if (id == "head_inertia") {
         m.kind = "out_of_catalog";
         m.expected = "unexplained";

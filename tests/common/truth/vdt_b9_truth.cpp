@@ -153,7 +153,7 @@ System makeSystem(const ModelSpec& m, const Mechanism& mech) {
         S.free[2] = true;
         const double f = mech.param("factor");
         S.hn.k1 *= f, S.hn.k2 *= f, S.hn.k3 *= f, S.hn.c *= f;
-    } else if (id == "pin_quadratic_damping") {
+    } else if (id == "rotational_quadratic_damping") {
         S.c2Pin = mech.param("c2");
     }
     return S;
@@ -374,14 +374,14 @@ Mechanism makeB9Mechanism(const std::string& id, std::mt19937_64& g, const B9Tra
         d = "an extra degree of freedom: the head/neck ball-and-socket table_4_2 locks turns, with Table 4.2's "
             "HPs1 450 in-lb/deg, k2 and HPv1 14.9 in-lb-s/deg scaled by the factor (the catalog's "
             "upper_joint_compliance does not apply to a locked joint)";
-    } else if (id == "pin_quadratic_damping") {
-        m.kind = "out_of_catalog";
-        m.expected = "unexplained";
+    } else if (id == "rotational_quadratic_damping") {
+        // In the catalog since 2026-12-24 (the same form: c2 om|om| beside
+        // the flexure's law); out of it before, as pin_quadratic_damping.
         // c2 om|om| on the NP pin, 1-30 x the linear damper's torque at the nominal peak rate.
         const double om = std::max(peakAbs(nominal.rate), 1e-3);
         m.params = {{"c2", logUni(g, 1, 30) * cNP / om}};
-        d = "velocity-squared damping c2 om|om| on the NP flexure (the catalog's quadratic_damping acts on the "
-            "slip only), 1-30 x the flexure's linear damping torque at the nominal peak rate";
+        d = "velocity-squared damping c2 om|om| on the NP flexure, 1-30 x the flexure's linear damping torque "
+            "at the nominal peak rate";
     } else {
         throw std::invalid_argument("unknown VDT B9 truth mechanism '" + id + "'");
     }
@@ -394,9 +394,9 @@ Mechanism makeB9Mechanism(const std::string& id, std::mt19937_64& g, const B9Tra
 const std::vector<std::string>& listB9Mechanisms(const std::string& kind) {
     static const std::map<std::string, std::vector<std::string>> m = {
         {"none", {"none"}},
-        {"in_catalog", {"stiffness_decay", "damping_ramp", "quadratic_damping", "added_head_mass", "time_offset", "gravity_offset"}},
+        {"in_catalog", {"stiffness_decay", "damping_ramp", "quadratic_damping", "added_head_mass", "time_offset", "gravity_offset", "rotational_quadratic_damping"}},
         {"parameter_only", {"scales"}},
-        {"out_of_catalog", {"coulomb_friction", "slip_stop", "head_neck_free", "pin_quadratic_damping"}},
+        {"out_of_catalog", {"coulomb_friction", "slip_stop", "head_neck_free"}},
     };
     const auto it = m.find(kind);
     if (it == m.end()) throw std::invalid_argument("unknown truth kind '" + kind + "'");
