@@ -22,7 +22,10 @@
 // --case vdt-l7: the truths are VDT L7's (tests/common/truth/vdt_truth.h:
 // hand-derived torso-neck-head equations by their own RK4, diagnosed on
 // the default viscoelastic variant with head_accel_z compared), drawn from
-// listVdtMechanisms; the same summaries.
+// listVdtMechanisms; the same summaries. --case nbdl-15g: NBDL frontal 15 g
+// (tests/common/truth/nbdl_truth.h: the de Jager model's sagittal reduction in
+// absolute body coordinates by its own RK4, diagnosed on the baseline variant
+// with the case's compared channels), drawn from listNbdlMechanisms.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -40,6 +43,7 @@
 #include "clopper_pearson.h"
 #include "io/spec_io.h"
 #include "truth/biosid_truth.h"
+#include "truth/nbdl_truth.h"
 #include "truth/trial.h"
 #include "truth/vdt_truth.h"
 
@@ -64,6 +68,17 @@ std::vector<std::string> defaultMechanisms(bool vdt) {
     std::vector<std::string> m;
     for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
         for (const auto& id : vdt ? listVdtMechanisms(k) : listMechanisms(k)) {
+            m.push_back(id);
+            if (std::string(k) == "none" || std::string(k) == "parameter_only") m.push_back(id);
+        }
+    return m;
+}
+
+// NBDL frontal (truth/nbdl_truth.h), the same doubling.
+std::vector<std::string> defaultNbdlMechanisms() {
+    std::vector<std::string> m;
+    for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
+        for (const auto& id : listNbdlMechanisms(k)) {
             m.push_back(id);
             if (std::string(k) == "none" || std::string(k) == "parameter_only") m.push_back(id);
         }
@@ -203,15 +218,18 @@ int main(int argc, char** argv) {
             else if (a == "--case") caseName = next();
             else throw std::invalid_argument("unknown option " + a + " (see the head of bench/truth_bench.cpp)");
         }
-        if (caseName != "biosid" && caseName != "vdt-l7") throw std::invalid_argument("--case is biosid or vdt-l7");
-        if (mechs.empty()) mechs = defaultMechanisms(caseName == "vdt-l7");
+        if (caseName != "biosid" && caseName != "vdt-l7" && caseName != "nbdl-15g")
+            throw std::invalid_argument("--case is biosid, vdt-l7 or nbdl-15g");
+        if (mechs.empty()) mechs = caseName == "nbdl-15g" ? defaultNbdlMechanisms() : defaultMechanisms(caseName == "vdt-l7");
         if (noises.empty() || mechs.empty() || paths.empty()) throw std::invalid_argument("empty --noise, --path or --mechanisms");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "neckval_truth_bench: error: %s\n", e.what());
         return 2;
     }
-    const bool vdt = caseName == "vdt-l7";
-    const CaseSpec theCase = loadCase(std::string(NECKVAL_SOURCE_DIR) + (vdt ? "/cases/vdt-10gz-l7" : "/cases/biosid-lateral-hnp"));
+    const bool vdt = caseName == "vdt-l7", nbdl = caseName == "nbdl-15g";
+    const CaseSpec theCase = loadCase(std::string(NECKVAL_SOURCE_DIR) +
+                                      (vdt ? "/cases/vdt-10gz-l7" : nbdl ? "/cases/nbdl-frontal-15g"
+                                                                         : "/cases/biosid-lateral-hnp"));
     std::printf("truth bench: case %s, seed %lu, draws %d from %d, noise {", theCase.id.c_str(), seed, draws, first);
     for (const auto& n : noises) std::printf(" %s", n.c_str());
     std::printf(" }, paths {");
@@ -243,7 +261,9 @@ int main(int argc, char** argv) {
     auto worker = [&]() {
         for (size_t k; (k = next++) < todo.size();) {
             try {
-                res[k] = vdt ? runVdtTrial(theCase, todo[k].rq) : runTrial(theCase, todo[k].rq);
+                res[k] = nbdl  ? runNbdlTrial(theCase, todo[k].rq)
+                         : vdt ? runVdtTrial(theCase, todo[k].rq)
+                               : runTrial(theCase, todo[k].rq);
             } catch (const std::exception& e) {
                 errors[k] = e.what();
             }

@@ -14,3 +14,5 @@ neckval_add_test(test_declared_accuracy test_declared_accuracy.cpp LIBS neckval_
 neckval_add_test(test_active_equilibrium test_active_equilibrium.cpp LIBS neckval_sim neckval_io)
 # Issue 20 part 2: the rosenbrock-w integrator against RK-Merson's 1e-9 solution on NBDL 15 g.
 neckval_add_test(test_rosenbrock test_rosenbrock.cpp LIBS neckval_sim neckval_io)
+# Issue 15: NBDL frontal's independent truth (sagittal absolute-coordinate de Jager model, own RK4) against Simbody, its energy balance and the catalog.
+neckval_add_test(test_nbdl_independent test_nbdl_independent.cpp LIBS neckval_sim neckval_io neckval_truth_trial)

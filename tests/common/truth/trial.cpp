@@ -11,6 +11,7 @@
 #include "diagnose/fit.h"
 #include "io/spec_io.h"
 #include "truth/draw.h"
+#include "truth/nbdl_truth.h"
 #include "truth/vdt_truth.h"
 
 namespace neckval::truth {
@@ -202,6 +203,47 @@ TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq) {
     const Reference ref = measure(d.clean.t, {{"head_accel_z", az}}, noise, g);
     const DiagnosisResult r = diagnoseBlind(cs0, ref, noise, rq, "truth_vdt_", o);
     scoreDiagnosis(o, r, cs0, d.mechanism);
+    return o;
+}
+
+Series simulateCatalogNbdl(const CaseSpec& nbdl, const BaseDrive& drive, const Mechanism& m) {
+    return simulateCatalogSeries(nbdl, drive, m);
+}
+
+TrialOutcome runNbdlTrial(const CaseSpec& nbdl, const TrialRequest& rq) {
+    std::seed_seq seq{static_cast<unsigned long>(rq.seed), static_cast<unsigned long>(rq.index), 15ul, 2ul};
+    std::mt19937_64 g(seq);
+    const ModelSpec model = nbdl.modelFor(nbdl.default_variant);
+    const NbdlInputs in = loadNbdlInputs(nbdl);
+    std::vector<std::string> compared;
+    for (const auto& c : nbdl.channels)
+        if (c.compare) compared.push_back(c.name);
+    const double tScored = nbdl.scoring.t_end;
+    const int every = static_cast<int>(std::lround(nbdl.sim.output_dt / 1e-5));
+    static const NbdlTrace nominal = solveNbdl(model, in, {"none", "none", "none", {}, ""}, 1e-5, nbdl.sim.t_end, every);
+    const NbdlDraw d = drawNbdl(model, in, rq.mechanism, g, nominal, compared, tScored);
+    const NoiseModel noise = drawNoise(rq.noise, g);
+    TrialOutcome o = startOutcome(d.mechanism, d.rms_change, noise, rq);
+    o.truth["case"] = nbdl.id;
+    o.truth["attempts"] = d.attempts;
+    std::vector<std::pair<std::string, std::vector<double>>> clean;
+    if (rq.path == "synthesize") {
+        const bool catalog = d.mechanism.kind == "none" || d.mechanism.kind == "in_catalog";
+        if (!catalog) {
+            o.skipped = true;
+            return o;
+        }
+        const Series s = simulateCatalogNbdl(nbdl, loadDrive(nbdl), d.mechanism);
+        for (const auto& c : compared) clean.push_back({c, s.get(c).values});
+        o.truth["differs"] = "the catalog's own effect and Simbody simulate(): the generator is among the candidates";
+    } else if (rq.path != "independent") {
+        throw std::invalid_argument("unknown truth path '" + rq.path + "' (independent, synthesize)");
+    } else {
+        for (const auto& c : compared) clean.push_back({c, d.clean.channel(c)});
+    }
+    const Reference ref = measure(d.clean.t, clean, noise, g);
+    const DiagnosisResult r = diagnoseBlind(nbdl, ref, noise, rq, "truth_nbdl_", o);
+    scoreDiagnosis(o, r, nbdl, d.mechanism);
     return o;
 }
 

@@ -11,6 +11,7 @@
 
 #include "model/drive.h"
 #include "model/spec.h"
+#include "model/series.h"
 #include "truth/biosid_truth.h"
 
 namespace neckval::truth {
@@ -66,6 +67,14 @@ CaseSpec asVdtL7Diagnosed(const CaseSpec& l7);
 TrialOutcome runVdtTrial(const CaseSpec& l7, const TrialRequest& rq);
 // The old path for VDT L7: the catalog's effect through simulateFull, head_accel_z [m/s^2].
 std::vector<double> simulateCatalogVdt(const CaseSpec& l7, const BaseDrive& drive, const Mechanism& m);
+
+// NBDL frontal (cases/nbdl-frontal-*, as loaded): diagnosed on its default
+// (baseline) variant with the case's compared channels; a drawn truth from
+// truth/nbdl_truth.h (sagittal absolute-coordinate model, own RK4), measured,
+// diagnosed blind.
+TrialOutcome runNbdlTrial(const CaseSpec& nbdl, const TrialRequest& rq);
+// The old path for NBDL: the catalog's effect through simulateFull (every channel, SI).
+Series simulateCatalogNbdl(const CaseSpec& nbdl, const BaseDrive& drive, const Mechanism& m);
 
 // The right-verdict rule alone (for tests of it).
 bool isRight(const std::string& kind, const std::string& expected, const std::string& verdict, double confidence);

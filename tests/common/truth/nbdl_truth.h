@@ -1,0 +1,138 @@
+// Truth data for hidden-effect tests on the NBDL frontal cases (seed 002's
+// de Jager 10-body head-neck model, models/dejager-10body.toml) from a path
+// the diagnosis does not use (issue 15): the sagittal (x-z-pitch) reduction
+// of the model, each moving body in ABSOLUTE planar coordinates, the forces
+// written here from their physical definition, integrated by this file's
+// own fixed-step RK4. Not Simbody, not the builder, not model/spatial_laws,
+// not model/drive, not diagnose/effects. Parameters are read from the
+// parsed model spec (masses, centres, Iyy, the joints' rest poses, the 6x6
+// coefficients and A, the muscle points, areas and law); the T1 x pulse
+// (and for base_rotation the T1 pitch) from the case's CSV here.
+//
+// Theory. Lab x forward, z up, pitch theta about y (positive: z toward x,
+// flexion). R(th) maps a body's (x, z) to the lab: (c x + s z, -s x + c z).
+// Every moving body (C7 .. head) has coordinates (o_x, o_z, th) of its
+// frame's origin; its particles (the cg with central Iyy, and for
+// added_head_mass a second point mass) give the 3x3 mass block
+//   [m 0 Sz; 0 m -Sx; Sz -Sx J_o],  S = sum m_k R d_k,  J_o = sum J_k + m_k |d_k|^2
+// and the bias -w^2 S (Newton-Euler of a planar rigid body about a point
+// that is not its centre); the blocks are independent (no joint
+// constraints: every joint is a 6-dof element), so the mass matrix is
+// block diagonal and each block is solved by Cramer's rule. The base (T2,
+// T1 welded at its rest pose) is prescribed: x_b(t) the exact double
+// integral of the T1 x acceleration, linear between the CSV's samples
+// (from rest), and for base_rotation a pitch th_b(t) about T1's rest origin.
+// The 6x6 element of a joint between P (lower) and C (upper): the rest
+// frame F at o_P + R(th_P) s (s = p_parent), turned by th_F = th_P +
+// rest_angle_y; deformation t = R(th_F)^T (o_C - o_F), phi = th_C - th_F,
+// rates their time derivatives (F rotating with P). Load
+// f = A (K q + D qdot) on q = (t_x, t_z, phi_y): K's bilinear diagonal
+// (k11, k33, k55 by sign) and the sagittal couplings k13, k15, k35; D =
+// diag(d11, d33, d55); f resists: -R(th_F) (f_x, f_z) at o_C and -m_y on C,
+// the opposite on P at the same point (the work-conjugate of a translation
+// measured in F). Its elastic energy is A (sum 1/2 k_ii q_i^2 + sum k_ij q_i q_j).
+// A passive muscle is a two-point line between body-fixed points (3-D: the
+// lateral offset y of each point is constant in a sagittal motion, so the
+// length is sqrt(dx^2 + dy^2 + dz^2) and a mirrored pair's lateral forces
+// cancel); tension area * sigma(e), e = L / L0 - 1 (L0 the length at the
+// rest pose), sigma = k e / (1 - e / a) for 0 < e <= e_c = cap a, its
+// tangent beyond, 0 in compression; energy area L0 int sigma de =
+// area L0 k (-a e - a^2 ln(1 - e / a)) (+ the tangent's part).
+// Energy: E = T + V_g + U_el; dE/dt = P_in - P_d + dU/dt|explicit, with
+// P_in = -sum (force on the base) . (velocity of its point) the work of
+// the prescribed base and P_d the elements' (and friction's) dissipation;
+// both integrals (and the explicit one, for A(t)) are extra RK4 states.
+//
+// How this truth differs from the fitted model (Simbody 3-D, Bushing
+// mobilizers in joint coordinates, a Rosenbrock-W integrator with error
+// control at accuracy 3e-6, the catalog's effect edits of the spec): a
+// planar reduction (3 of 6 dof per body: exact for this symmetric sagittal
+// motion, where y, roll and yaw stay zero), different coordinates (absolute
+// body coordinates, forces between bodies, not relative joint coordinates
+// with mobility forces), a different integrator (classic RK4 at a fixed
+// h = 10 us), the pulse integrated by this file (piecewise linear in a,
+// as the CSV is read); an added head mass is a second particle in the
+// sums, not a recombined mass, centre and inertia, and the head sensor
+// stays at the head's own cg; each mechanism is written here from its
+// physical definition; the out-of-catalog ones (dry friction at every
+// level, a flexion stop at one level) have no catalog effect.
+// Limits: passive muscles only (the baseline variant: [muscle_active]
+// off, the nominal initial geometry, no [[input.extra]] motion); the dry
+// friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
+// moment; the stop is linear elastic.
+#pragma once
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/spec.h"
+#include "truth/biosid_truth.h"
+
+namespace neckval::truth {
+
+// A prescribed base acceleration, linear between samples, integrated
+// exactly (its speed and position from rest at t = 0; held after the last sample).
+struct NbdlPulse {
+    std::vector<double> t, a;    // s, m/s^2 (or rad/s^2)
+    std::vector<double> vs, xs;  // speed and position at the samples
+    double accel(double t) const;
+    double vel(double t) const;
+    double pos(double t) const;
+};
+// Column `column` (its unit in the header: "[g]" = 9.80665 m/s^2, or
+// "[rad/s^2]") of the CSV `path`, time in "[ms]" or "[s]".
+NbdlPulse loadNbdlColumn(const std::string& path, const std::string& column);
+// The case's input (T1 x), and its [diagnosis] base_rotation file (T1 pitch).
+NbdlPulse loadNbdlPulse(const CaseSpec& cs);
+NbdlPulse loadNbdlRotation(const CaseSpec& cs);
+
+// SI, on t = k dt_out; head channels as the case defines them.
+struct NbdlTrace {
+    std::vector<double> t;
+    std::vector<double> ax, az, ares;                        // head cg kinematic acceleration, lab x, z, |(x, z)| [m/s^2]
+    std::vector<double> alpha;                               // head angular acceleration about y [rad/s^2]
+    std::vector<double> dx, dz;                              // head cg from rest relative to T1's origin, lab axes [m]
+    std::vector<double> rot, neck, lag;                      // head pitch, neck line T1 -> C0-C1 angle, neck - head [rad]
+    std::vector<double> fx, fz, my;                          // upper neck force on the head (head x; head z down = tension +) [N], C0C1 element m_y [N m]
+    std::vector<double> my_c7t1;                             // C7-T1 element m_y [N m]
+    std::vector<double> energy;                              // T + V_g + U_el [J]
+    std::vector<double> work_in, dissipated, work_explicit;  // int P_in, int P_d, int dU/dt|explicit [J]
+    // The case's compared channel `name` (SI), or throws.
+    const std::vector<double>& channel(const std::string& name) const;
+};
+
+// The mechanisms this generator knows for NBDL frontal, by kind.
+const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
+
+struct NbdlInputs {
+    NbdlPulse slide;            // base x acceleration
+    NbdlPulse rotation;         // base pitch acceleration (base_rotation only)
+    std::vector<double> pivot;  // lab (x, z) of T1's rest origin
+};
+NbdlInputs loadNbdlInputs(const CaseSpec& cs);
+
+// Solves the truth of `mech` on `model` (the case's baseline model,
+// CaseSpec::modelFor) with step h [s] to tEnd [s], recording every
+// outEvery steps. Mechanism "none" is the model as written.
+NbdlTrace solveNbdl(const ModelSpec& model, const NbdlInputs& in, const Mechanism& mech, double h = 1e-5,
+                    double tEnd = 0.299, int outEvery = 50);
+
+// sqrt(mean over the compared channels of (RMS(a - b) / RMS(b))^2) on t <= t_scored.
+double calcNbdlRmsChange(const NbdlTrace& a, const NbdlTrace& b, const std::vector<std::string>& channels,
+                         double t_scored);
+
+struct NbdlDraw {
+    Mechanism mechanism;
+    NbdlTrace clean;
+    double rms_change = 0;
+    int attempts = 0;
+};
+// Mechanism `id` with sizes drawn from g over the catalog's bounds (typed
+// in here, not read from diagnose/effects), redrawn up to 30 times until it
+// changes the compared channels' RMS by min_rms (the last is kept).
+NbdlDraw drawNbdl(const ModelSpec& model, const NbdlInputs& in, const std::string& id, std::mt19937_64& g,
+                  const NbdlTrace& nominal, const std::vector<std::string>& channels, double t_scored,
+                  double min_rms = 0.05);
+
+}  // namespace neckval::truth

@@ -1,0 +1,196 @@
+// NBDL frontal's independent truth (tests/common/truth/nbdl_truth.h: the
+// de Jager 10-body model reduced to the sagittal plane, absolute body
+// coordinates, forces between bodies, own RK4) checked before it is
+// trusted as truth for the diagnosis (issue 15):
+//  - effect-free, it reproduces neckval's Simbody 3-D simulation of
+//    nbdl-frontal-15g's baseline variant on the head channels and the neck loads;
+//  - it is converged (h = 10 us against 20 us);
+//  - its own equations balance energy: T + V_g + U_el - E(0) equals the
+//    base's input work minus the damping work (plus, for a time-varying A,
+//    the explicit dU/dt);
+//  - where a mechanism means the same physics as a catalog effect, the two
+//    paths agree (so a wrong verdict is the diagnosis's, not a generator bug);
+//  - the out-of-catalog mechanisms are visible above 30 dB noise.
+// Project headers first: glibc <signal.h> (pulled in by gtest) defines a
+// macro `si_value`, which spec.h and units.h use as a parameter name.
+#include "io/spec_io.h"
+#include "model/builder.h"
+#include "model/drive.h"
+#include "sim/simulate.h"
+#include "truth/nbdl_truth.h"
+#include "truth/trial.h"
+#include "truth/util.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+using namespace neckval;
+using namespace neckval::truth;
+
+namespace {
+
+constexpr double kG = 9.80665;
+constexpr double kDeg = M_PI / 180.0;
+
+const CaseSpec& nbdl() {
+    static const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/nbdl-frontal-15g");
+    return cs;
+}
+const Mechanism kNone{"none", "none", "none", {}, ""};
+
+int outEvery(const CaseSpec& cs, double h) { return static_cast<int>(std::lround(cs.sim.output_dt / h)); }
+
+struct Band {
+    const char* name;
+    double unit;  // the printing unit (SI per unit)
+    const char* label;
+};
+
+// The effect-free truth against Simbody (the case's Rosenbrock-W at accuracy
+// 3e-6, within 0.02 % of an RK-Merson 1e-9 run on every channel, worst
+// 0.0115 %: test_declared_accuracy). Band: 0.05 % of each channel's peak,
+// 2.5 x Simbody's declared error (the truth's own, h against 2h, is below
+// 1e-6 of it): the two paths share the model's numbers and differ in
+// coordinates, integrator and the pulse's integration, so what is left is
+// the integrators' error; a 3-D effect the planar reduction missed (a roll,
+// a yaw, a lateral force), a wrong frame or a misread law would show far
+// above it (measured: 0.007 % on head_accel_x, 27 g peak; 0.005 deg on
+// head_rot_y, 112 deg peak; 0.09 N on the 1.3 kN upper neck tension).
+TEST(NbdlIndependent, EffectFreeMatchesSimbody) {
+    const CaseSpec& cs = nbdl();
+    const ModelSpec m = cs.modelFor("baseline");
+    const BaseDrive drive = loadDrive(cs);
+    SimbodyModel model(m, drive);
+    auto t0 = std::chrono::steady_clock::now();
+    const Series sim = simulate(model, cs.sim, cs.channels);
+    const double tSim = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const NbdlInputs in = loadNbdlInputs(cs);
+    t0 = std::chrono::steady_clock::now();
+    const NbdlTrace tr = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+    const double tTruth = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const NbdlTrace coarse = solveNbdl(m, in, kNone, 2e-5, cs.sim.t_end, outEvery(cs, 2e-5));
+    std::printf("wall time: Simbody %.2f s, truth (h = 10 us) %.2f s\n", tSim, tTruth);
+    ASSERT_EQ(sim.t.size(), tr.t.size());
+    for (size_t k = 0; k < tr.t.size(); k += 100) EXPECT_NEAR(sim.t[k], tr.t[k], 1e-12);
+    const std::vector<Band> bands = {
+        {"head_accel_x", kG, "g"},
+        {"head_accel_z", kG, "g"},
+        {"head_accel_res", kG, "g"},
+        {"head_angaccel_y", 1, "rad/s^2"},
+        {"head_disp_x", 1e-3, "mm"},
+        {"head_disp_z", 1e-3, "mm"},
+        {"head_rot_y", kDeg, "deg"},
+        {"neck_rot_y", kDeg, "deg"},
+        {"head_lag", kDeg, "deg"},
+        {"upper_neck_force_x", 1, "N"},
+        {"upper_neck_force_z", 1, "N"},
+        {"c0c1_moment_y", 1, "N m"},
+        {"c7t1_moment_y", 1, "N m"},
+    };
+    for (const auto& b : bands) {
+        const auto& a = tr.channel(b.name);
+        const auto& s = sim.get(b.name).values;
+        const double tol = 5e-4 * peakAbs(s);
+        const double d = maxAbsDiff(a, s), self = maxAbsDiff(a, coarse.channel(b.name));
+        std::printf("%-20s max |truth - Simbody| %9.4f %s (peak %8.3f %s, %.4f %%); h vs 2h %.1e %s\n", b.name,
+                    d / b.unit, b.label, peakAbs(s) / b.unit, b.label, 100 * d / peakAbs(s), self / b.unit, b.label);
+        EXPECT_LT(d, tol) << b.name;
+        EXPECT_LT(self, 0.01 * tol) << b.name << ": RK4 not converged at h = 10 us";
+    }
+}
+
+// The truth's own equations: E(t) - E(0) = W_in - W_d (+ W_explicit for
+// A(t)). All three integrals are RK4 states, so the balance holds to the
+// integrator's error; band 1e-6 of the input work's peak (about 1.4 kJ: the
+// base brings the 6.3 kg head-neck to 17-18 m/s, the sled's speed change). Measured: 5e-12 of it
+// effect-free, 4e-9 with the decaying A (its kink at t0 inside a step); an
+// uncounted force or a sign error in a power shows at 1e-2 and more.
+TEST(NbdlIndependent, EnergyBalance) {
+    const CaseSpec& cs = nbdl();
+    const ModelSpec m = cs.modelFor("baseline");
+    const NbdlInputs in = loadNbdlInputs(cs);
+    const std::vector<Mechanism> ms = {kNone,
+                                       {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.3}, {"tau", 10}}, ""},
+                                       {"out_of_catalog", "coulomb_friction", "", {{"moment", 1.0}}, ""},
+                                       {"out_of_catalog", "flexion_stop", "", {{"level", 0}, {"angle", 5}, {"k", 500}}, ""},
+                                       {"in_catalog", "base_rotation", "", {}, ""}};
+    for (const auto& mech : ms) {
+        const NbdlTrace tr = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, 50);
+        double worst = 0;
+        const double scale = std::max(peakAbs(tr.work_in), 1.0);
+        for (size_t k = 0; k < tr.t.size(); ++k)
+            worst = std::max(worst, std::abs(tr.energy[k] - tr.energy[0] - tr.work_in[k] + tr.dissipated[k] - tr.work_explicit[k]));
+        std::printf("%-18s energy residual %.2e J; input work up to %.2f J, dissipated %.2f J, explicit %.3f J\n",
+                    mech.id.c_str(), worst, scale, tr.dissipated.back(), tr.work_explicit.back());
+        EXPECT_LT(worst, 1e-6 * scale) << mech.id;
+        EXPECT_GT(tr.dissipated.back(), 0.01 * scale) << mech.id << ": the elements must dissipate";
+    }
+}
+
+// Same physics, two paths: the catalog's effect through Simbody against
+// this truth's definition at a fixed mid-range size. Bands 0.02 g on the
+// head accelerations and 0.05 deg on its rotation (measured effect-free:
+// 0.002 g, 0.005 deg; the time-varying A and the rotating base are
+// evaluated per step by both), well under the 5 % of RMS a draw must
+// change; except the head accelerations with added_head_mass, where the
+// truth's sensor stays at the head's own cg while the catalog's channel
+// follows the recombined cg (1 kg at +20 mm moves it 3.5 mm: at ~1600
+// rad/s^2 and ~30 rad/s about 0.6 g; band 1 g).
+TEST(NbdlIndependent, SameFormMechanismsAgreeWithTheCatalog) {
+    const CaseSpec& cs = nbdl();
+    const BaseDrive drive = loadDrive(cs);
+    const ModelSpec m = cs.modelFor(cs.default_variant);
+    const NbdlInputs in = loadNbdlInputs(cs);
+    const std::vector<std::string> compared = {"head_accel_x", "head_accel_z", "head_angaccel_y", "head_rot_y"};
+    const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+    const std::vector<Mechanism> ms = {
+        {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.4}, {"tau", 10}}, ""},
+        {"in_catalog", "upper_joint_compliance", "", {{"factor", 0.3}}, ""},
+        {"in_catalog", "added_head_mass", "", {{"mass", 1.0}, {"dx", 20}}, ""},
+        {"in_catalog", "time_offset", "", {{"dt", 4}}, ""},
+        {"in_catalog", "gravity_offset", "", {}, ""},
+        {"in_catalog", "base_rotation", "", {}, ""},
+    };
+    for (const auto& mech : ms) {
+        const NbdlTrace a = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+        const Series b = simulateCatalogNbdl(cs, drive, mech);
+        const double dAx = maxAbsDiff(a.ax, b.get("head_accel_x").values);
+        const double dAz = maxAbsDiff(a.az, b.get("head_accel_z").values);
+        const double dRot = maxAbsDiff(a.rot, b.get("head_rot_y").values);
+        std::printf(
+            "%-24s max |independent - catalog|: head_accel_x %.3f g, head_accel_z %.3f g, head_rot_y %.3f deg; "
+            "RMS change %.1f %%\n",
+            mech.id.c_str(), dAx / kG, dAz / kG, dRot / kDeg, 100 * calcNbdlRmsChange(a, nominal, compared, 0.2));
+        const double bandA = mech.id == "added_head_mass" ? 1 * kG : 0.02 * kG;
+        EXPECT_LT(dAx, bandA) << mech.id;
+        EXPECT_LT(dAz, bandA) << mech.id;
+        EXPECT_LT(dRot, 0.05 * kDeg) << mech.id;
+    }
+}
+
+// The out-of-catalog mechanisms change the compared channels by more than
+// 30 dB noise (3 % of RMS) at a mid-range size: a draw of them is visible.
+TEST(NbdlIndependent, OutOfCatalogMechanismsAreVisible) {
+    const CaseSpec& cs = nbdl();
+    const ModelSpec m = cs.modelFor(cs.default_variant);
+    const NbdlInputs in = loadNbdlInputs(cs);
+    const std::vector<std::string> compared = {"head_accel_x", "head_accel_z", "head_angaccel_y", "head_rot_y"};
+    const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+    const std::vector<Mechanism> ms = {
+        {"out_of_catalog", "coulomb_friction", "", {{"moment", 0.1 * peakAbs(nominal.my)}}, ""},
+        {"out_of_catalog", "flexion_stop", "", {{"level", 0}, {"angle", 6}, {"k", 500}}, ""},
+    };
+    for (const auto& mech : ms) {
+        const double c = calcNbdlRmsChange(solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5)), nominal, compared, 0.2);
+        std::printf("%-18s changes the compared channels' RMS by %.1f %%\n", mech.id.c_str(), 100 * c);
+        EXPECT_GT(c, 0.03) << mech.id;
+    }
+}
+
+}  // namespace
