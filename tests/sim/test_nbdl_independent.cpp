@@ -27,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,7 @@ TEST(NbdlIndependent, EnergyBalance) {
                                        {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.3}, {"tau", 10}}, ""},
                                        {"out_of_catalog", "coulomb_friction", "", {{"moment", 1.0}}, ""},
                                        {"out_of_catalog", "flexion_stop", "", {{"level", 0}, {"angle", 5}, {"k", 500}}, ""},
+                                       {"out_of_catalog", "chin_contact", "", {{"angle", 80}, {"k", 100}}, ""},
                                        {"in_catalog", "base_rotation", "", {}, ""}};
     for (const auto& mech : ms) {
         const NbdlTrace tr = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, 50);
@@ -184,13 +186,46 @@ TEST(NbdlIndependent, OutOfCatalogMechanismsAreVisible) {
     const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
     const std::vector<Mechanism> ms = {
         {"out_of_catalog", "coulomb_friction", "", {{"moment", 0.1 * peakAbs(nominal.my)}}, ""},
-        {"out_of_catalog", "flexion_stop", "", {{"level", 0}, {"angle", 6}, {"k", 500}}, ""},
+        {"out_of_catalog", "chin_contact", "", {{"angle", 80}, {"k", 100}}, ""},
     };
     for (const auto& mech : ms) {
         const double c = calcNbdlRmsChange(solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5)), nominal, compared, 0.2);
         std::printf("%-18s changes the compared channels' RMS by %.1f %%\n", mech.id.c_str(), 100 * c);
         EXPECT_GT(c, 0.03) << mech.id;
     }
+}
+
+}  // namespace
+
+namespace {
+
+// Every mechanism drawn (fixed seed, as the bench draws it): visible (its
+// RMS change on the case's nine compared channels >= 5 %, the issue's
+// floor), except the fixed-size switches base_rotation and gravity_offset,
+// which are what they are (11.5 % and 4.2 % measured; the latter moves only
+// the three head accelerations, by 1 g): above the 3 % of 30 dB noise.
+TEST(NbdlIndependent, DrawsAreVisibleAndInBounds) {
+    const CaseSpec& cs = nbdl();
+    const ModelSpec m = cs.modelFor(cs.default_variant);
+    const NbdlInputs in = loadNbdlInputs(cs);
+    std::vector<std::string> compared;
+    for (const auto& c : cs.channels)
+        if (c.compare) compared.push_back(c.name);
+    ASSERT_EQ(compared.size(), 9u) << "the case's compared channels changed: review the truth's channel list";
+    const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+    std::mt19937_64 g(15);
+    for (const char* kind : {"in_catalog", "parameter_only", "out_of_catalog"})
+        for (const auto& id : listNbdlMechanisms(kind)) {
+            const NbdlDraw d = drawNbdl(m, in, id, g, nominal, compared, cs.scoring.t_end);
+            std::string ps;
+            for (const auto& [n, v] : d.mechanism.params) ps += " " + n + "=" + std::to_string(v);
+            std::printf("%-24s RMS change %5.1f %% after %d draw(s):%s\n", id.c_str(), 100 * d.rms_change, d.attempts,
+                        ps.c_str());
+            const bool fixedSize = id == "base_rotation" || id == "gravity_offset";
+            EXPECT_GE(d.rms_change, fixedSize ? 0.03 : 0.05) << id;
+            EXPECT_EQ(d.mechanism.kind, kind) << id;
+            for (const auto& [n, v] : d.mechanism.params) EXPECT_TRUE(std::isfinite(v)) << id << " " << n;
+        }
 }
 
 }  // namespace

@@ -91,6 +91,7 @@ struct Setup {
     double friction = 0, omega0 = 0.5;  // N m, rad/s
     int stopLevel = -1;
     double stopAngle = 0, stopK = 0;                 // rad, N m/rad
+    double chinAngle = 0, chinK = 0;                 // rad (head pitch relative to T1 from rest), N m/rad
     double A_factor(double t, double* dfdt) const {  // stiffness_decay's factor on every A at t
         if (dfdt) *dfdt = 0;
         if (id != "stiffness_decay") return 1.0;
@@ -201,6 +202,9 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
         S.baseRot = true;
     } else if (id == "coulomb_friction") {
         S.friction = mech.param("moment");
+    } else if (id == "chin_contact") {
+        S.chinAngle = mech.param("angle") * M_PI / 180;
+        S.chinK = mech.param("k");
     } else if (id == "flexion_stop") {
         S.stopLevel = static_cast<int>(std::lround(mech.param("level")));
         if (S.stopLevel < 0 || S.stopLevel >= static_cast<int>(S.elements.size()))
@@ -238,6 +242,7 @@ struct Outputs {
     double alpha = 0, energy = 0;
     V2 fHead;  // the neck's (non-gravity) force on the head, lab
     double myUpper = 0, myC7 = 0;
+    std::vector<double> phi;  // each element's flexion phi_y
 };
 
 struct Inputs {
@@ -320,6 +325,7 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
         const double fx = A * (fxe + e.d11 * tr.x), fz = A * (fze + e.d33 * tr.z);
         double my = A * (mye + e.d55 * phr);
         Pd += A * (e.d11 * tr.x * tr.x + e.d33 * tr.z * tr.z + e.d55 * phr * phr);
+        if (out) out->phi.push_back(ph);
         if (static_cast<int>(n) == S.upper) myUpper = my;
         if (static_cast<int>(n) == S.c7t1) myC7 = my;
         double extra = 0;  // out-of-catalog moments at this level, resistive
@@ -338,6 +344,15 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
         apply(static_cast<size_t>(e.parent), C.o, fl);
         applyMoment(static_cast<size_t>(e.child), -my);
         applyMoment(static_cast<size_t>(e.parent), my);
+    }
+    // The chin on the chest: a moment between the head and T1 beyond the contact pitch.
+    if (S.chinK > 0) {
+        const double over = (k[S.head].th - S.bodies[S.head].th0) - (k[S.t1].th - S.bodies[S.t1].th0) - S.chinAngle;
+        if (over > 0) {
+            applyMoment(static_cast<size_t>(S.head), -S.chinK * over);
+            applyMoment(static_cast<size_t>(S.t1), S.chinK * over);
+            U += 0.5 * S.chinK * over * over;
+        }
     }
     for (const auto& mu : S.muscles) {
         const V2 ri = k[mu.i].o + rot(k[mu.i].th, mu.pi), ro = k[mu.o].o + rot(k[mu.o].th, mu.po);
@@ -427,6 +442,8 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
         tr.fz.push_back(-fh.z);
         tr.my.push_back(o.myUpper);
         tr.my_c7t1.push_back(o.myC7);
+        tr.flexion_peak.resize(o.phi.size(), -1e9);
+        for (size_t n = 0; n < o.phi.size(); ++n) tr.flexion_peak[n] = std::max(tr.flexion_peak[n], o.phi[n]);
         tr.energy.push_back(o.energy);
         tr.work_in.push_back(y[S.nState - 3]);
         tr.dissipated.push_back(y[S.nState - 2]);
@@ -456,6 +473,8 @@ const char* kCommon =
     "3-D Bushing tree with a Rosenbrock-W integrator; ";
 
 Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTrace& nominal, size_t nLevels) {
+    if (nominal.flexion_peak.size() != nLevels)
+        throw std::invalid_argument("nbdl truth: the nominal trace has no per-level flexion");
     Mechanism m;
     m.id = id;
     m.expected = id;
@@ -496,12 +515,21 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTra
         m.expected = "unexplained";
         m.params = {{"moment", peakAbs(nominal.my) * logUni(g, 0.02, 0.3)}};
         d = "dry friction M tanh(phi_y' / 0.5 rad/s) in flexion at every level (no catalog effect)";
+    } else if (id == "chin_contact") {
+        m.kind = "out_of_catalog";
+        m.expected = "unexplained";
+        // At 55-90 % of the nominal peak head rotation (112 deg), 20-500 N m/rad.
+        m.params = {{"angle", peakAbs(nominal.rot) * 180 / M_PI * uni(g, 0.55, 0.9)}, {"k", logUni(g, 20, 500)}};
+        d = "the chin meets the chest: a linear moment between the head and T1 beyond a head pitch relative to T1 "
+            "(a contact with the torso, no joint's law: no catalog effect)";
     } else if (id == "flexion_stop") {
         m.kind = "out_of_catalog";
         m.expected = "unexplained";
-        m.params = {{"level", std::floor(uni(g, 0, static_cast<double>(nLevels) - 1e-9))},
-                    {"angle", uni(g, 3, 12)},
-                    {"k", logUni(g, 100, 3000)}};
+        // At 40-85 % of the level's nominal peak flexion; k 1-30 times a
+        // level's own flexion stiffness A k55 (about 150-580 N m/rad).
+        const double level = std::floor(uni(g, 0, static_cast<double>(nLevels) - 1e-9));
+        const double peak = nominal.flexion_peak.at(static_cast<size_t>(level)) * 180 / M_PI;
+        m.params = {{"level", level}, {"angle", peak * uni(g, 0.4, 0.85)}, {"k", logUni(g, 300, 10000)}};
         d = "a linear flexion stop at one level (the element list's index `level`), beyond `angle` deg (no catalog "
             "effect)";
     } else {
@@ -656,7 +684,9 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
         {"none", {"none"}},
         {"in_catalog", {"stiffness_decay", "upper_joint_compliance", "added_head_mass", "time_offset", "gravity_offset", "base_rotation"}},
         {"parameter_only", {"scales"}},
-        {"out_of_catalog", {"coulomb_friction", "flexion_stop"}},
+        // flexion_stop is not drawn: at one level of eight it changes the nine
+        // channels by 2-5 % (the other levels take the motion; measured).
+        {"out_of_catalog", {"coulomb_friction", "chin_contact"}},
     };
     const auto it = m.find(kind);
     if (it == m.end()) throw std::invalid_argument("unknown truth kind '" + kind + "'");

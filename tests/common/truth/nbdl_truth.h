@@ -55,11 +55,13 @@
 // sums, not a recombined mass, centre and inertia, and the head sensor
 // stays at the head's own cg; each mechanism is written here from its
 // physical definition; the out-of-catalog ones (dry friction at every
-// level, a flexion stop at one level) have no catalog effect.
+// level, the chin meeting the chest, a flexion stop at one level) have no
+// catalog effect.
 // Limits: passive muscles only (the baseline variant: [muscle_active]
 // off, the nominal initial geometry, no [[input.extra]] motion); the dry
 // friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
-// moment; the stop is linear elastic.
+// moment; the stop and the chin contact are linear elastic, the contact a
+// moment between the head and T1 (not a force at a chin point).
 #pragma once
 #include <random>
 #include <string>
@@ -96,6 +98,7 @@ struct NbdlTrace {
     std::vector<double> rot, neck, lag;                      // head pitch, neck line T1 -> C0-C1 angle, neck - head [rad]
     std::vector<double> fx, fz, my;                          // upper neck force on the head (head x; head z down = tension +) [N], C0C1 element m_y [N m]
     std::vector<double> my_c7t1;                             // C7-T1 element m_y [N m]
+    std::vector<double> flexion_peak;                        // per element (model order): max phi_y over the record [rad]
     std::vector<double> energy;                              // T + V_g + U_el [J]
     std::vector<double> work_in, dissipated, work_explicit;  // int P_in, int P_d, int dU/dt|explicit [J]
     // The case's compared channel `name` (SI), or throws.

@@ -222,7 +222,12 @@ TrialOutcome runNbdlTrial(const CaseSpec& nbdl, const TrialRequest& rq) {
     const int every = static_cast<int>(std::lround(nbdl.sim.output_dt / 1e-5));
     static const NbdlTrace nominal = solveNbdl(model, in, {"none", "none", "none", {}, ""}, 1e-5, nbdl.sim.t_end, every);
     const NbdlDraw d = drawNbdl(model, in, rq.mechanism, g, nominal, compared, tScored);
-    const NoiseModel noise = drawNoise(rq.noise, g);
+    NoiseModel noise = drawNoise(rq.noise, g);
+    // The case's 0.5 ms output (2 kHz) cannot carry CFC 600 (its design
+    // frequency, 1246.5 Hz in the SAE J211 form, is above Nyquist): the next
+    // class down, as a laboratory sampling at 2 kHz would use (truth.json has the one applied).
+    for (int c : {600, 180})
+        if (noise.cfc == c && c * 2.0775 * nbdl.sim.output_dt >= 0.5) noise.cfc = c == 600 ? 180 : 60;
     TrialOutcome o = startOutcome(d.mechanism, d.rms_change, noise, rq);
     o.truth["case"] = nbdl.id;
     o.truth["attempts"] = d.attempts;
