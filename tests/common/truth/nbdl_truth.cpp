@@ -637,22 +637,27 @@ NbdlPulse loadNbdlPulse(const CaseSpec& cs) {
 }
 
 NbdlPulse loadNbdlRotation(const CaseSpec& cs) {
-    // [diagnosis] base_rotation = { file, column, pivot }: the file is read here, not the loaded table.
-    return loadNbdlColumn(cs.dir + "/input/t1_rot_mean.csv", "t1_angaccel_y");
+    // [diagnosis] base_rotation = { file, column, pivot }: the file is read
+    // here (named by the case as "FILE, column NAME"), not the loaded table.
+    const std::string& src = cs.diagnosis.base_rotation_source;
+    const std::string sep = ", column ";
+    const auto at = src.find(sep);
+    if (at == std::string::npos) throw std::invalid_argument("nbdl truth: the case declares no [diagnosis] base_rotation");
+    return loadNbdlColumn(cs.dir + "/" + src.substr(0, at), src.substr(at + sep.size()));
 }
 
 NbdlInputs loadNbdlInputs(const CaseSpec& cs) {
     NbdlInputs in;
     in.slide = loadNbdlPulse(cs);
     in.rotation = loadNbdlRotation(cs);
-    // T1's rest origin: the chain of p_parent and rest angles from the base.
+    // The pivot's (T1's) rest origin: the chain of p_parent and rest angles from the base.
     const ModelSpec& m = cs.model;
     V2 o;
     double th = 0;
     for (const auto& b : m.bodies) {
         o = o + rot(th, planar(vecOf(m, b.name + ".p_parent")));
         th += scalarOf(m, b.name + ".rest_angle_y", 0);
-        if (b.name == "T1") break;
+        if (b.name == cs.diagnosis.base_rotation_pivot) break;
     }
     in.pivot = {o.x, o.z};
     return in;

@@ -57,7 +57,8 @@
 // physical definition; the out-of-catalog ones (dry friction at every
 // level, the chin meeting the chest, a flexion stop at one level) have no
 // catalog effect.
-// Limits: passive muscles only (the baseline variant: [muscle_active]
+// Limits: the bodies named `head` and `T1` (the model file's names) are
+// the head and the welded T1; passive muscles only (the baseline variant: [muscle_active]
 // off, the nominal initial geometry, no [[input.extra]] motion); the dry
 // friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
 // moment; the stop and the chin contact are linear elastic, the contact a
@@ -111,7 +112,7 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
 struct NbdlInputs {
     NbdlPulse slide;            // base x acceleration
     NbdlPulse rotation;         // base pitch acceleration (base_rotation only)
-    std::vector<double> pivot;  // lab (x, z) of T1's rest origin
+    std::vector<double> pivot;  // lab (x, z) of the base_rotation pivot's (T1's) rest origin
 };
 NbdlInputs loadNbdlInputs(const CaseSpec& cs);
 
