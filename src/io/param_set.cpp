@@ -307,9 +307,22 @@ std::string applyParamSet(CaseSpec& cs, const std::string& variant, const ParamS
     const ParamMap values = resolveParamSet(ps, m, declared);
     for (const auto& [k, p] : values) v->set[k] = p;
     AppliedParamSet a{ps.file, ps.name, ps.fittedOn(), ps.code_version, ps.created, {}};
-    for (const auto& f : ps.free)
-        a.values.push_back(f.se >= 0 ? fmt::format("{} = {:.4g} +/- {:.2g} ({})", f.name, f.value, f.se, f.unit)
-                                     : fmt::format("{} = {:.4g} ({})", f.name, f.value, f.unit));
+    for (const auto& f : ps.free) {
+        // A value in the unit the case declares its bounds in (a zone width
+        // in deg, not the file's rad), as the case page's parameter table.
+        double k = 1;
+        std::string unit = f.unit;
+        for (const auto& d : declared)
+            if (d.name == f.name && d.mode == "value" && !d.unit.empty() && d.unit != f.unit) {
+                try {
+                    k = parseUnit(f.unit).to_si / parseUnit(d.unit).to_si;
+                    unit = d.unit;
+                } catch (const std::exception&) {
+                }
+            }
+        a.values.push_back(f.se >= 0 ? fmt::format("{} = {:.4g} +/- {:.2g} ({})", f.name, f.value * k, f.se * k, unit)
+                                     : fmt::format("{} = {:.4g} ({})", f.name, f.value * k, unit));
+    }
     v->param_set = a;
     return name;
 }

@@ -74,5 +74,21 @@ TEST(KangSide, MeasuredLateralForceCarriesLittleOfTheSpecimensMomentum) {
     EXPECT_GT(trapz(ref.time(), ref.column("base_force_y").values, 0.050), 5.0);
 }
 
+// The case page's parameter-set line gives a value-mode parameter in the
+// unit its bounds are declared in: the zone width in deg (the file stores
+// rad: 0.1204 +/- 0.031), as the page's parameter table does.
+TEST(KangSide, ParameterSetLineUsesTheDeclaredUnit) {
+    const CaseSpec cs = loadCase(kCase);
+    const VariantSpec& v = cs.variant("calibrated_side_stiffening");
+    ASSERT_TRUE(v.param_set.has_value());
+    bool found = false;
+    for (const auto& x : v.param_set->values)
+        if (x.rfind("zone_width = ", 0) == 0) {
+            found = true;
+            EXPECT_EQ(x, "zone_width = 6.897 +/- 1.8 (deg)");
+        }
+    EXPECT_TRUE(found);
+}
+
 }  // namespace
 }  // namespace neckval
