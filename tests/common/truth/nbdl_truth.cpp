@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "truth/model_read.h"
 #include "truth/util.h"
 
 namespace neckval::truth {
@@ -29,19 +30,9 @@ V2 perp(V2 e) { return {e.z, -e.x}; }
 double cross(V2 r, V2 f) { return r.z * f.x - r.x * f.z; }
 
 double scalarOf(const ModelSpec& m, const std::string& name, double fallback = NAN) {
-    const auto it = m.params.find(name);
-    if (it == m.params.end()) {
-        if (std::isnan(fallback)) throw std::invalid_argument("nbdl truth: the model has no parameter '" + name + "'");
-        return fallback;
-    }
-    return it->second.value.at(0);
+    return readScalar(m, name, "nbdl truth", fallback);
 }
-const std::vector<double>& vecOf(const ModelSpec& m, const std::string& name) {
-    const auto it = m.params.find(name);
-    if (it == m.params.end() || it->second.value.size() != 3)
-        throw std::invalid_argument("nbdl truth: the model has no 3-vector '" + name + "'");
-    return it->second.value;
-}
+const std::vector<double>& vecOf(const ModelSpec& m, const std::string& name) { return readVector(m, name, "nbdl truth", 3); }
 V2 planar(const std::vector<double>& v) { return {v[0], v[2]}; }
 
 struct Particle {

@@ -5,29 +5,17 @@
 #include <map>
 #include <stdexcept>
 
+#include "truth/model_read.h"
 #include "truth/util.h"
 
 namespace neckval::truth {
 namespace {
 
 double paramOf(const ModelSpec& m, const std::string& name, double fallback = NAN) {
-    const auto it = m.params.find(name);
-    if (it == m.params.end()) {
-        if (std::isnan(fallback)) throw std::invalid_argument("vdt b9 truth: the model has no parameter '" + name + "'");
-        return fallback;
-    }
-    // The equations read constant laws: a variant's c(t) or NPs1(t) (time_varying*) is not derived here.
-    if (it->second.of_time && it->second.of_time->kind != "constant")
-        throw std::invalid_argument("vdt b9 truth: '" + name + "' varies in time (a time_varying variant); only constant laws are derived");
-    return it->second.value.at(0);
+    return readScalar(m, name, "vdt b9 truth", fallback);
 }
 const std::vector<double>& vectorOf(const ModelSpec& m, const std::string& name) {
-    const auto& v = m.params.at(name).value;
-    if (v.size() < 2) throw std::invalid_argument("vdt b9 truth: '" + name + "' is not a vector");
-    return v;
-}
-bool isLocked(const BodySpec& b, const std::string& what) {
-    return std::find(b.locked.begin(), b.locked.end(), what) != b.locked.end();
+    return readVector(m, name, "vdt b9 truth", 2);
 }
 
 // The seed's law forms, SI: tau = k1 th + k2 th|th| + k3 th^3 (+ c om), F = k1 x + k2 x|x| (+ c1 v + c2 v|v|).

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "truth/model_read.h"
 #include "truth/util.h"
 
 namespace neckval::truth {
@@ -18,17 +19,11 @@ const cplx I(0, 1);
 
 double dot(cplx a, cplx b) { return (std::conj(a) * b).real(); }
 double scalarOf(const ModelSpec& m, const std::string& name, double fallback = NAN) {
-    const auto it = m.params.find(name);
-    if (it == m.params.end()) {
-        if (std::isnan(fallback)) throw std::invalid_argument("vdt truth: the model has no parameter '" + name + "'");
-        return fallback;
-    }
-    return it->second.value.at(0);
+    return readScalar(m, name, "vdt truth", fallback);
 }
 // A planar point (x, y) of a 3-vector parameter.
 cplx pointOf(const ModelSpec& m, const std::string& name) {
-    const auto& v = m.params.at(name).value;
-    if (v.size() < 2) throw std::invalid_argument("vdt truth: '" + name + "' is not a vector");
+    const auto& v = readVector(m, name, "vdt truth", 2);
     return {v[0], v[1]};
 }
 // The planar (about z) inertia of a body: a scalar, or Izz of three.
@@ -36,7 +31,6 @@ double inertiaOf(const ModelSpec& m, const std::string& body) {
     const auto& v = m.params.at(body + ".inertia").value;
     return v.size() == 3 ? v[2] : v.at(0);
 }
-bool locked(const BodySpec& b, const char* what) { return std::find(b.locked.begin(), b.locked.end(), what) != b.locked.end(); }
 
 // The ATB flexure's and the Voigt slip's coefficients (SI), typed as the
 // seed writes them: tau = k1 th + k2 th|th| + k3 th^3 + c om; F = k1 x + k2 x|x| + c1 v + c2 v|v|.
@@ -125,9 +119,9 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
         throw std::invalid_argument("vdt truth: joints off the body origins are not derived here");
     s.JH = inertiaOf(m, head->name);
     s.head = {{scalarOf(m, head->name + ".mass"), pointOf(m, head->name + ".com")}};
-    s.free[0] = !locked(*neck, "rotation");
-    s.free[1] = !locked(*neck, "translation");
-    s.free[2] = !locked(*head, "rotation");
+    s.free[0] = !isLocked(*neck, "rotation");
+    s.free[1] = !isLocked(*neck, "translation");
+    s.free[2] = !isLocked(*head, "rotation");
     s.q0[0] = scalarOf(m, neck->name + ".q0", 0);
     s.q0[1] = scalarOf(m, neck->name + ".x0", 0);
     s.q0[2] = scalarOf(m, head->name + ".q0", 0);
