@@ -22,8 +22,20 @@ output and exits 2 with `file:row N: reason`):
 - corridor mode (front): reference/corridor.csv (<ch>_lower, <ch>_upper on
   the 0.1 ms grid) and reference/mean.csv (the corridors' midline: DERIVED,
   not a measured mean; the report labels it so).
+- twist mode (twist.csv: one header row of x;y pairs `rotation;torsion`,
+  `rot_time;rot`, `mom_time;mom`, PMHS 3 only): reference/mean.csv, the one
+  specimen's rotation and moment time curves at 0.1 ms (the "mean" of one
+  run: the file the case reads); the torsion-rotation curve stays in the
+  copied digitised file.
 - --pulse FILE: input/sled_accel.csv, curve 1500 (ordinate x 10 m/s^2, in g)
   on its own points from t = 0.
+- --twist FILE: curve 1510 (the twist test's sled angular velocity, rad/ms)
+  as input/twist_angaccel.csv: its angular acceleration about the model's
+  z (up) on a 0.1 ms grid, by central differences of the curve linearly
+  interpolated, with the sign that turns the base positively about J211 z
+  (down); input/sled_accel.csv then holds a sled that does not translate.
+  The double integral is checked against the curve's own integral and both
+  are written to reference/conventions.txt.
 
 Digitising artefacts kept visible: a curve whose time goes back (the
 digitiser stepped back on a steep flank, up to 1.6 ms here) is sorted by
@@ -216,6 +228,21 @@ def table(comment, names, units, t_ms, cols, tfmt="%.1f"):
     return "\n".join(out) + "\n"
 
 
+def read_curve(path):
+    """An extracted LS-DYNA curve (`time_ms,ordinate_raw` after comment
+    lines): its points from t = 0, a repeated time keeping the first."""
+    rows = [r for r in read_rows(path) if r and not r[0].startswith("#")]
+    pts = []
+    for k, r in enumerate(rows[1:]):
+        cells = r[0].split(",")
+        if len(cells) != 2:
+            raise FormatError("%s:row %d: expected time_ms,ordinate_raw" % (path, k + 3))
+        t, y = float(cells[0]), float(cells[1])
+        if t >= 0 and (not pts or t > pts[-1][0]):
+            pts.append((t, y))
+    return pts
+
+
 def parse_map(items):
     """'ax=head_accel_y:g:-1' -> (data name, channel, unit, sign)."""
     out = []
@@ -230,11 +257,12 @@ def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("source", help="the digitised file")
     ap.add_argument("--out", required=True, help="the case folder")
-    ap.add_argument("--mode", choices=["curves", "corridors"], default="curves")
+    ap.add_argument("--mode", choices=["curves", "corridors", "twist"], default="curves")
     ap.add_argument("--map", action="append", default=[],
                     help="DATA=CHANNEL:UNIT:SIGN (the column DATA written as CHANNEL [UNIT], times SIGN)")
     ap.add_argument("--t-end", type=float, default=195.0, help="grid end, ms")
     ap.add_argument("--pulse", help="sled_pulse_curve1500.csv: also write input/sled_accel.csv")
+    ap.add_argument("--twist", help="twist_curve1510.csv: also write input/twist_angaccel.csv (and a still sled)")
     a = ap.parse_args(argv)
     grid = [k * 0.1 for k in range(int(round(a.t_end / 0.1)) + 1)]
     maps = parse_map(a.map)
@@ -269,6 +297,23 @@ def main(argv):
                 "data (x forward, y right, z down). Made by cases/_tools/kang2018_digitised.py" % src,
                 [m[1] for m in maps], [m[2] for m in maps], grid, mean))
             out.copy(a.source, "reference/digitised/" + src)
+        elif a.mode == "twist":
+            polys = read_polygons(a.source)
+            cols = []
+            for d, ch, unit, sgn in maps:
+                if d not in polys:
+                    raise FormatError("%s: no curve %s (asked by --map)" % (a.source, d))
+                pts = sorted(polys[d])
+                if len(pts) < 5:
+                    raise FormatError("%s: curve %s has %d points; expected at least 5" % (a.source, d, len(pts)))
+                cols.append([sgn * interp(pts, t) for t in grid])
+                note.append("%s -> %s: %d digitised points, %.1f .. %.1f ms" % (d, ch, len(pts), pts[0][0], pts[-1][0]))
+            out.write("reference/mean.csv", table(
+                "PMHS 3 of Kang et al. 2018 (IRCOBI paper 21), twist test, DIGITISED from the paper's figures\n"
+                "(%s of saferhbm/validation c6b2675), each curve linearly interpolated at 0.1 ms: the one\n"
+                "specimen of this test, not a mean. SAE J211 axes as the data (z down). Made by\n"
+                "cases/_tools/kang2018_digitised.py" % src, [m[1] for m in maps], [m[2] for m in maps], grid, cols))
+            out.copy(a.source, "reference/digitised/" + src)
         else:
             polys = read_polygons(a.source)
             lo_hi, names, units, mids = [], [], [], []
@@ -297,21 +342,43 @@ def main(argv):
                 grid, mids))
             out.copy(a.source, "reference/digitised/" + src)
         if a.pulse:
-            rows = [r for r in read_rows(a.pulse) if r and not r[0].startswith("#")]
-            pts = []
-            for k, r in enumerate(rows[1:]):
-                cells = r[0].split(",")
-                if len(cells) != 2:
-                    raise FormatError("%s:row %d: expected time_ms,ordinate_raw" % (a.pulse, k + 3))
-                t, y = float(cells[0]), float(cells[1])
-                if t >= 0 and (not pts or t > pts[-1][0]):
-                    pts.append((t, y * 10.0 / G))
+            pts = [(t, y * 10.0 / G) for t, y in read_curve(a.pulse)]
             out.write("input/sled_accel.csv", table(
                 "Sled (T1 pot) acceleration of Kang 2018, curve 1500 of saferhbm/validation c6b2675\n"
                 "dyna/Kang-2018.key: ordinate_raw x 10 m/s^2 (SFO 0.01 mm/ms^2), from t = 0 (the FE model's\n"
                 "300 ms settling offset removed); points at an equal time keep the first. Along the pulse\n"
                 "direction, positive = the direction the sled accelerates. Made by cases/_tools/kang2018_digitised.py",
                 ["sled_accel"], ["g"], [p[0] for p in pts], [[p[1] for p in pts]], "%.3f"))
+        if a.twist:
+            pts = read_curve(a.twist)
+            h = 0.1
+            tg = [k * h for k in range(int(round(a.t_end / h)) + 1)]
+            w = [interp(pts, t) * 1e3 for t in tg]  # rad/s about J211 z (down)
+            # Central differences (one-sided at the ends), in rad/s^2 about the model's z (up) = -J211 z.
+            acc = [-(w[min(k + 1, len(w) - 1)] - w[max(k - 1, 0)]) / ((min(k + 1, len(w) - 1) - max(k - 1, 0)) * h * 1e-3)
+                   for k in range(len(w))]
+            # The drive integrates a linear between samples exactly: check its double integral.
+            vel, ang, ang_curve, worst = 0.0, 0.0, 0.0, 0.0
+            for k in range(1, len(tg)):
+                dt = h * 1e-3
+                ang += dt * vel + dt * dt * (2 * acc[k - 1] + acc[k]) / 6
+                vel += 0.5 * dt * (acc[k - 1] + acc[k])
+                ang_curve += 0.5 * dt * (w[k - 1] + w[k])
+                worst = max(worst, abs(-ang - ang_curve))
+            note.append("twist input: curve 1510 read as the sled's angular velocity in rad/ms about J211 z, %d points; "
+                        "its integral %.2f deg at %.0f ms; the written acceleration's exact double integral (about J211 z) "
+                        "differs from it by at most %.4f deg" % (len(pts), math.degrees(ang_curve), tg[-1],
+                                                                   math.degrees(worst)))
+            out.write("input/twist_angaccel.csv", table(
+                "Sled (T1 pot) angular acceleration of the Kang 2018 twist test about the MODEL's z (up) = -J211 z:\n"
+                "curve 1510 of saferhbm/validation c6b2675 dyna/Kang-2018.key (SFO 1; read as the angular velocity\n"
+                "in rad/ms about J211 z: its integral, 87 deg at 85 ms, matches the digitised rotation), linearly\n"
+                "interpolated at 0.1 ms and differentiated by central differences. Made by\n"
+                "cases/_tools/kang2018_digitised.py", ["t1_angaccel_z"], ["rad/s^2"], tg, [acc]))
+            out.write("input/sled_accel.csv", table(
+                "The twist test's sled does not translate (BC_twist_halo_fix.key of saferhbm/validation c6b2675:\n"
+                "only the rotation about z is prescribed): zero along the slide. Made by\n"
+                "cases/_tools/kang2018_digitised.py", ["sled_accel"], ["g"], [0.0, tg[-1]], [[0.0, 0.0]], "%.3f"))
         out.write("reference/conventions.txt", "Digitised curves read from %s\n" % src + "\n".join(note) + "\n")
     except (FormatError, ValueError) as e:
         out.discard()

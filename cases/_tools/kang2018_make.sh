@@ -19,3 +19,5 @@ python3 "$T" "$D/oblique.csv" --out "$C/kang2018-oblique" --pulse "$P" \
 python3 "$T" "$D/front.csv" --mode corridors --out "$C/kang2018-front" --pulse "$P" \
   --map acc_x=head_accel_x:g:1 --map acc_z=head_accel_z:g:1 --map force_x=base_force_x:N:1 \
   --map force_z=base_force_z:N:1 --map rot_y=head_rot_y:deg:1 --map "mom_y=base_moment_y:N m:1"
+python3 "$T" "$D/twist.csv" --mode twist --out "$C/kang2018-twist" --t-end 199 \
+  --twist "$D/twist_curve1510.csv" --map rot=base_rot_z:deg:1 --map "mom=base_moment_z:N m:1"

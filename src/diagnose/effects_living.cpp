@@ -103,10 +103,16 @@ std::vector<EffectParam> getSegmentStiffeningParams() {
 }
 
 void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::vector<double>& v, const std::string& why) {
-    const std::vector<const char*> ks = axis == "x" ? std::vector<const char*>{".k44"} : std::vector<const char*>{".k55_pos", ".k55_neg"};
+    // x: lateral bending (k44 on phi_x); y: flexion (k55 on phi_y); z: axial
+    // rotation (k66 on phi_z).
+    const std::vector<const char*> ks = axis == "x"   ? std::vector<const char*>{".k44"}
+                                        : axis == "z" ? std::vector<const char*>{".k66"}
+                                                      : std::vector<const char*>{".k55_pos", ".k55_neg"};
+    const std::string coordinate = axis == "x" ? "rotation_x" : axis == "z" ? "rotation_z"
+                                                                            : "";
     for (const auto& j : m.elements6) {
         for (const char* k : ks) m.setParam(j + k, m.params.at(j + k).scalar() * v.at(0), {"derived", why});
-        addNeutralZone(m, j, axis == "x" ? "rotation_x" : "", v.at(1), v.at(2) * m.params.at(j + ".A").scalar(), why);
+        addNeutralZone(m, j, coordinate, v.at(1), v.at(2) * m.params.at(j + ".A").scalar(), why);
     }
 }
 

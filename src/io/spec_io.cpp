@@ -478,8 +478,8 @@ void readDiagnosis(const TomlTable& d, CaseSpec& cs) {
         d.fail("upper_joint", "'" + ds.upper_joint + "' names no joint of model " + cs.model.id);
     ds.head_body = d.str("head_body", false, "head");
     ds.bending_axis = d.str("bending_axis", false);
-    if (!ds.bending_axis.empty() && ds.bending_axis != "x" && ds.bending_axis != "y")
-        d.fail("bending_axis", "'" + ds.bending_axis + "'; expected x (lateral bending) or y (flexion)");
+    if (!ds.bending_axis.empty() && ds.bending_axis != "x" && ds.bending_axis != "y" && ds.bending_axis != "z")
+        d.fail("bending_axis", "'" + ds.bending_axis + "'; expected x (lateral bending), y (flexion) or z (axial rotation)");
     if (!ds.bending_axis.empty() && cs.model.elements6.empty())
         d.fail("bending_axis", "model " + cs.model.id + " has no 6x6 elements to bend");
     ds.noise_db = d.num("noise_db", false, 30);
@@ -582,8 +582,15 @@ InputExtraSpec readInputExtra(const TomlTable& xt, const CaseSpec& cs) {
         const auto& a = cs.model.params.at(cs.model.bodies.front().name + ".axis").value;
         if (std::abs(a[0] * x.axis[0] + a[1] * x.axis[1] + a[2] * x.axis[2]) > 1e-9)
             xt.fail("axis", "must be orthogonal to the main slide's axis (the base's axis)");
-    } else if (x.motion == "rotation_y") {
-        if (xt.has("axis")) xt.fail("axis", "rotation_y turns about lab y; it takes a pivot, not an axis");
+    } else if (x.motion == "rotation_y" || x.motion == "rotation") {
+        if (x.motion == "rotation_y" && xt.has("axis")) xt.fail("axis", "rotation_y turns about lab y; it takes a pivot, not an axis");
+        if (x.motion == "rotation") {
+            x.axis = xt.numbers("axis");
+            const double n = x.axis.size() == 3 ? std::sqrt(x.axis[0] * x.axis[0] + x.axis[1] * x.axis[1] + x.axis[2] * x.axis[2]) : 0;
+            // 1e-3: an axis written to 4 decimals; normalised here.
+            if (std::abs(n - 1) > 1e-3) xt.fail("axis", "expected a unit vector [x, y, z] in the lab frame (the rotation's axis)");
+            for (double& c : x.axis) c /= n;
+        }
         x.pivot = xt.str("pivot");
         const BodySpec& base = cs.model.bodies.front();
         const BodySpec* pb = nullptr;
@@ -592,7 +599,7 @@ InputExtraSpec readInputExtra(const TomlTable& xt, const CaseSpec& cs) {
         if (!pb || !(pb == &base || (pb->parent == base.name && pb->joint == "weld")))
             xt.fail("pivot", "'" + x.pivot + "': expected the base body '" + base.name + "' or a body welded to it");
     } else {
-        xt.fail("motion", "'" + x.motion + "'; expected translation or rotation_y");
+        xt.fail("motion", "'" + x.motion + "'; expected translation, rotation_y or rotation");
     }
     x.file = xt.str("file");
     x.column = xt.str("column");
@@ -717,7 +724,7 @@ CaseSpec loadCase(const std::string& case_dir) {
 
     const TomlTable in = top.sub("input");
     in.allowOnly({"file", "column", "kind", "drives", "radius", "initial_speed", "direction",
-                  "measure", "sign_convention", "provenance", "extra"});
+                  "measure", "sign_convention", "provenance", "extra", "held"});
     cs.input.file = in.str("file");
     cs.input.column = in.str("column");
     cs.input.kind = in.str("kind");
@@ -749,6 +756,16 @@ CaseSpec loadCase(const std::string& case_dir) {
         in.fail("direction", "expected 1 or -1 (sign of the pre-impact angular velocity about z)");
     cs.input.sign_convention = in.str("sign_convention");
     cs.input.origin = readProvenance(in.sub("provenance"));
+    if (in.has("held")) {
+        const TomlTable h = in.sub("held");
+        h.allowOnly({"body", "provenance"});
+        cs.input.held_body = h.str("body");
+        bool known = false;
+        for (const auto& b : cs.model.bodies) known = known || b.name == cs.input.held_body;
+        if (!known) h.fail("body", "'" + cs.input.held_body + "' is not a body of model " + cs.model.id);
+        if (cs.input.held_body == base.name) h.fail("body", "'" + cs.input.held_body + "' is the driven base; expected another body");
+        cs.input.held_origin = readProvenance(h.sub("provenance"));
+    }
 
     const TomlTable sim = top.sub("simulation", false);
     sim.allowOnly({"t_end", "output_dt", "integrator", "accuracy", "max_steps"});

@@ -157,7 +157,8 @@ MobilizedBodyIndex SimbodyModel::Impl::addSliderChain(MobilizedBody& parent, con
     const Rotation R = slideFrame(b);
     const Vec3 pc = vec3(spec.params.at(b.name + ".p_child"));
     const bool slide2 = spec.params.count(b.name + ".translation2_accel") > 0;
-    const bool pitch = spec.params.count(b.name + ".rotation_accel_y") > 0;
+    const bool axial = spec.params.count(b.name + ".rotation_accel_axis") > 0;
+    const bool pitch = axial || spec.params.count(b.name + ".rotation_accel_y") > 0;
     // The last link carries the body (at p_child) unless a pitch follows.
     MobilizedBody::Slider sl(parent, Transform(R, vec3(spec.params.at(b.name + ".p_parent"))),
                              slide2 || pitch ? Body::Massless() : body,
@@ -175,9 +176,12 @@ MobilizedBodyIndex SimbodyModel::Impl::addSliderChain(MobilizedBody& parent, con
     }
     if (!pitch) return last.getMobilizedBodyIndex();
     const Vec3 pivot = vec3(spec.params.at(b.name + ".rotation_pivot"));
-    const Rotation zToY(-Pi / 2, XAxis);  // the pin turns about its z: lab y
-    MobilizedBody::Pin pin(last, Transform(zToY, pivot - pc), body, Transform(zToY, pivot));
-    Motion::Custom(pin, new DriveMotion(&extraDrive(rotation, b.name + ".rotation_accel_y")));
+    // The pin turns about its z: lab y for a pitch, else the given lab axis
+    // (the links keep the lab's axes, so lab and link frames agree).
+    const Rotation pinAxes = axial ? Rotation(UnitVec3(vec3(spec.params.at(b.name + ".rotation_axis"))), ZAxis)
+                                   : Rotation(-Pi / 2, XAxis);
+    MobilizedBody::Pin pin(last, Transform(pinAxes, pivot - pc), body, Transform(pinAxes, pivot));
+    Motion::Custom(pin, new DriveMotion(&extraDrive(rotation, b.name + (axial ? ".rotation_accel_axis" : ".rotation_accel_y"))));
     return pin.getMobilizedBodyIndex();
 }
 // Pin then slide along the rotated axis, through a massless link body
@@ -251,7 +255,9 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
             }
         } else if (rot && tr) ix = m.addPinSlider(parent, b, body);
         else if (rot) ix = m.addPin(parent, b, body, first);
-        else if (tr && first && (spec.params.count(b.name + ".rotation_accel_y") || spec.params.count(b.name + ".translation2_accel")))
+        else if (tr && first &&
+                 (spec.params.count(b.name + ".rotation_accel_y") || spec.params.count(b.name + ".rotation_accel_axis") ||
+                  spec.params.count(b.name + ".translation2_accel")))
             ix = m.addSliderChain(parent, b, body);
         else if (tr) ix = m.addSlider(parent, b, body, first);
         else ix = m.addWeld(parent, b, body);
@@ -292,6 +298,20 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
     }
     m.spatial = std::make_unique<spatial::SpatialParts>(m.matter, m.forces, spec, m.bodyIx);
     m.system.realizeTopology();
+    // A body the rig holds ([input.held]): welded to ground where the
+    // default pose puts it (its pose is known only once the tree is built).
+    for (const auto& b : spec.bodies) {
+        if (m.param(b.name + ".held", 0) < 0.5) continue;
+        if (m.param("initial_state.equilibrium", 0) > 0.5)
+            throw std::invalid_argument("model " + spec.id + ": body '" + b.name +
+                                        "' is held by the rig; the gravity equilibrium start does not take constraints "
+                                        "(set initial_state.equilibrium = 0)");
+        State s = m.system.getDefaultState();
+        m.system.realize(s, Stage::Position);
+        MobilizedBody& held = const_cast<MobilizedBody&>(m.mob(b.name));
+        Constraint::Weld(m.matter.updGround(), held.getBodyTransform(s), held, Transform());
+        m.system.realizeTopology();
+    }
     m.spatial->initialize(m.system);
     // The laws' q and u slots: assigned at Model stage (the default state's).
     const State& ds = m.system.getDefaultState();

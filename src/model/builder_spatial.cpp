@@ -1,5 +1,6 @@
 #include "model/builder_spatial.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -60,7 +61,11 @@ struct SpatialParts::Data {
     ExcitationParams excitation;
     const GeneralForceSubsystem* forces = nullptr;
     mutable ZIndex zStart;
-    std::map<std::string, Vec3> initialPos;      // "<body>.<point>|<ref>" -> p - ref origin, ground axes
+    std::map<std::string, Vec3> initialPos;  // "<body>.<point>|<ref>" -> p - ref origin, ground axes
+    // Each muscle's ends (origin, insertion; ground) and tension in the
+    // initial pose: what a spine-only cut zeroes out with the rest load.
+    std::vector<Vec3> muscleOrigin0, muscleInsertion0;
+    std::vector<double> muscleTension0;
     std::map<std::string, Rotation> initialRot;  // "<body>|<ref>" -> R_RB at rest
 
     const MobilizedBody& mob(const std::string& body) const {
@@ -262,6 +267,18 @@ void SpatialParts::initialize(const MultibodySystem& system) {
 }
 
 void SpatialParts::recordPoses(const State& s) {
+    d_->muscleOrigin0.clear();
+    d_->muscleInsertion0.clear();
+    d_->muscleTension0.clear();
+    for (size_t i = 0; i < d_->muscles.size(); ++i) {
+        const Muscle& m = d_->muscles[i];
+        const Vec3 o = d_->matter->getMobilizedBody(m.origin).findStationLocationInGround(s, m.p_origin);
+        const Vec3 in = d_->matter->getMobilizedBody(m.insertion).findStationLocationInGround(s, m.p_insertion);
+        d_->muscleOrigin0.push_back(o);
+        d_->muscleInsertion0.push_back(in);
+        // At rest (the state may be realized to Position only): no lengthening rate.
+        d_->muscleTension0.push_back(d_->tension(s, i, (in - o).norm(), 0.0));
+    }
     std::vector<std::string> bodies = {"ground"};
     for (const auto& b : d_->spec.bodies) bodies.push_back(b.name);
     for (const auto& b : d_->spec.bodies) {
@@ -494,6 +511,13 @@ double SpatialParts::calcDisplacementLab(const State& s, const ChannelSpec& ch) 
                    d.mob(refOf(ch)).getBodyOriginLocation(s);
     return pick(v - d.initialPos.at(ch.body + "." + pt + "|" + refOf(ch)), ch, true);
 }
+double SpatialParts::calcRotationAngle(const State& s, const ChannelSpec& ch) const {
+    const Data& d = *d_;
+    const std::string r = refOf(ch);
+    const Rotation R = ~d.mob(r).getBodyRotation(s) * d.mob(ch.body).getBodyRotation(s);
+    // The angle-axis angle of the turn since rest (0..pi): about any fixed axis it is the turn itself.
+    return (R * ~d.initialRot.at(ch.body + "|" + r)).convertRotationToAngleAxis()[0];
+}
 double SpatialParts::calcRotationBryant(const State& s, const ChannelSpec& ch) const {
     return bryant(*d_, s, ch, refOf(ch));
 }
@@ -519,7 +543,8 @@ double SpatialParts::calcMobilizerReactionMoment(const State& s, const ChannelSp
 }
 
 // The section load below `body` (model/section_loads.h; cut = above_body:
-// below its outboard bodies, `body` itself excluded), or Simbody's
+// below its outboard bodies, `body` itself excluded; a *_spine cut leaves
+// out the muscles that cross it), or Simbody's
 // reaction across `joint`'s mobilizer: the force or the moment, in
 // relative_to's axes (ground by default).
 Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch, bool mobilizer, bool force) const {
@@ -533,14 +558,59 @@ Vec3 SpatialParts::calcLoad(const State& s, const ChannelSpec& ch, bool mobilize
         std::vector<MobilizedBodyIndex> ix;
         std::vector<double> mass;
         std::vector<Vec3> c0;
+        const bool above = ch.cut == "above_body" || ch.cut == "above_body_spine";
         for (const auto& b : findSectionBodies(d.spec, ch.body)) {
-            if (ch.cut == "above_body" && b == ch.body) continue;
+            if (above && b == ch.body) continue;
             ix.push_back(d.bodyIx.at(b));
             mass.push_back(d.spec.params.at(b + ".mass").scalar());
             c0.push_back(d.initialPos.at(b + ".com|ground"));
         }
-        load = calcSectionLoad(*d.matter, s, ix, g, d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt)));
-        if (ch.measure == "zeroed") load -= calcRestSectionLoad(mass, c0, g, d.initialPos.at(ch.body + "." + pt + "|ground"));
+        const Vec3 p_G = d.mob(ch.body).findStationLocationInGround(s, d.station(ch.body, pt));
+        const Vec3 p0_G = d.initialPos.at(ch.body + "." + pt + "|ground");
+        load = calcSectionLoad(*d.matter, s, ix, g, p_G);
+        if (ch.measure == "zeroed") load -= calcRestSectionLoad(mass, c0, g, p0_G);
+        if (ch.cut == "below_body_spine" || ch.cut == "above_body_spine") {
+            // The muscles that cross the cut pull on the section at their
+            // section end; a spine-only cut carries the rest (zeroed: less
+            // the same muscles' pull in the initial pose).
+            const auto inSection = [&](MobilizedBodyIndex b) { return std::find(ix.begin(), ix.end(), b) != ix.end(); };
+            for (size_t i = 0; i < d.muscles.size(); ++i) {
+                const Muscle& m = d.muscles[i];
+                const bool o = inSection(m.origin), in = inSection(m.insertion);
+                if (o == in) continue;
+                Vec3 u;
+                double L, Ldot;
+                d.line(s, m, u, L, Ldot);
+                // The tension pulls each end toward the other; u runs origin -> insertion.
+                const double T = d.tension(s, i, L, Ldot);
+                const Vec3 r_G = o ? d.matter->getMobilizedBody(m.origin).findStationLocationInGround(s, m.p_origin)
+                                   : d.matter->getMobilizedBody(m.insertion).findStationLocationInGround(s, m.p_insertion);
+                const Vec3 f_G = o ? T * u : -T * u;
+                load -= SpatialVec((r_G - p_G) % f_G, f_G);
+                if (ch.measure == "zeroed") {
+                    const Vec3 d0 = d.muscleInsertion0[i] - d.muscleOrigin0[i];
+                    const Vec3 u0 = d0.norm() > 0 ? d0 / d0.norm() : Vec3(0);
+                    const Vec3 r0 = o ? d.muscleOrigin0[i] : d.muscleInsertion0[i];
+                    const Vec3 f0 = o ? d.muscleTension0[i] * u0 : -d.muscleTension0[i] * u0;
+                    load += SpatialVec((r0 - p0_G) % f0, f0);
+                }
+            }
+            // A rig's constraint (a held head) loads the section from outside the spine too.
+            if (d.matter->getNumConstraints() > 0) {
+                if (ch.measure == "zeroed")
+                    throw std::invalid_argument("channel " + ch.name +
+                                                ": a zeroed spine-only cut with a body held by the rig is not "
+                                                "defined (no settled start); use measure = total");
+                Vector_<SpatialVec> f_body;
+                Vector f_mobility;
+                // Simbody's multipliers carry the reaction's sign; negated, the forces as applied.
+                d.matter->calcConstraintForcesFromMultipliers(s, -s.getMultipliers(), f_body, f_mobility);
+                for (const MobilizedBodyIndex b : ix) {
+                    const Vec3 r_G = d.matter->getMobilizedBody(b).getBodyOriginLocation(s);
+                    load -= SpatialVec(f_body[b][0] + (r_G - p_G) % f_body[b][1], f_body[b][1]);
+                }
+            }
+        }
     }
     const Vec3 v = force ? load[1] : load[0];
     return ch.relative_to.empty() ? v : ~d.mob(ch.relative_to).getBodyRotation(s) * v;

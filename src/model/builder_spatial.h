@@ -74,6 +74,7 @@ public:
     double calcAngularAcceleration3d(const SimTK::State& s, const ChannelSpec& ch) const;
     double calcDisplacementLab(const SimTK::State& s, const ChannelSpec& ch) const;
     double calcRotationBryant(const SimTK::State& s, const ChannelSpec& ch) const;
+    double calcRotationAngle(const SimTK::State& s, const ChannelSpec& ch) const;
     double calcLineAngle(const SimTK::State& s, const ChannelSpec& ch) const;
     double calcLineLeadAngle(const SimTK::State& s, const ChannelSpec& ch) const;
     double calcElement6Force(const SimTK::State& s, const ChannelSpec& ch) const;

@@ -19,7 +19,11 @@
 // excludes the inertia of the body it holds (Kang 2018's T1 in the potting,
 // whose mass rides with the sled). Limits: the inverse dynamics is exact for
 // rigid bodies; the cut is the whole interface (a force that crosses it
-// elsewhere is counted in).
+// elsewhere is counted in), except for a *_spine cut: it passes through the
+// spine only, so the pull of each muscle with one end in the section and
+// the other below is taken out at its section end (and, zeroed, its pull in
+// the initial pose put back): a cell whose specimen's muscles are held by
+// something else (Kang 2018: their cut ends on the pretension ring).
 //
 // Mobilizer reaction (SimbodyMatterSubsystem::calcMobilizerReactionForces):
 // the force and moment the parent applies to the child across `joint`'s

@@ -141,7 +141,8 @@ bool findRestOriginInBase(const ModelSpec& m, const std::string& body, std::vect
 
 // [[input.extra]] as the base's time tables (model/builder.h): a second
 // slide <base>.translation2_accel along <base>.translation2_axis, a pitch
-// <base>.rotation_accel_y about <base>.rotation_pivot (base frame).
+// <base>.rotation_accel_y (or <base>.rotation_accel_axis about the lab
+// <base>.rotation_axis) about <base>.rotation_pivot (base frame).
 void CaseSpec::applyInputExtras(ModelSpec& m, const std::string& variant_name) const {
     if (m.bodies.empty()) return;
     const std::string base = m.bodies.front().name;
@@ -161,6 +162,14 @@ void CaseSpec::applyInputExtras(ModelSpec& m, const std::string& variant_name) c
         p.origin = {"derived", why};
         return p;
     };
+    if (!input.held_body.empty()) {
+        Param h;
+        h.value = {1.0};
+        h.unit = h.si_unit = "1";
+        h.origin = input.held_origin;
+        m.params[input.held_body + ".held"] = h;
+    }
+    bool turned = false;
     for (const auto& x : input.extra) {
         if (!x.appliesTo(variant_name)) continue;
         if (x.motion == "translation") {
@@ -173,7 +182,17 @@ void CaseSpec::applyInputExtras(ModelSpec& m, const std::string& variant_name) c
             if (!findRestOriginInBase(m, x.pivot, &pivot))
                 throw std::invalid_argument(path + ": [[input.extra]] pivot '" + x.pivot +
                                             "' is not the base or a body welded to it at its own origin");
-            m.params[base + ".rotation_accel_y"] = table(x, "rad/s^2", "measured base rotation");
+            if (turned)
+                throw std::invalid_argument(path + ": variant '" + variant_name +
+                                            "' has two [[input.extra]] rotations; at most one turns the base");
+            turned = true;
+            m.params[base + (x.motion == "rotation" ? ".rotation_accel_axis" : ".rotation_accel_y")] =
+                table(x, "rad/s^2", "measured base rotation");
+            if (x.motion == "rotation") {
+                Param ax = vec(x.axis, "[[input.extra]] axis");
+                ax.unit = ax.si_unit = "1";
+                m.params[base + ".rotation_axis"] = ax;
+            }
             m.params[base + ".rotation_pivot"] = vec(pivot, "rest origin of " + x.pivot + " in " + base + "'s frame");
         }
     }

@@ -112,9 +112,10 @@ struct ModelSpec {
 // One further prescribed base motion ([[input.extra]]). motion
 // "translation": a second slide along the lab `axis` (after the main
 // slide; the column is its kinematic acceleration, zero at rest);
-// "rotation_y": a pitch about lab y through the rest origin of body
-// `pivot` (the base or a body welded to it; the column is the angular
-// acceleration). Both integrated exactly as the main pulse (model/drive.h).
+// "rotation_y" / "rotation": a turn about lab y (a pitch) or about the lab
+// `axis` through the rest origin of body `pivot` (the base or a body welded
+// to it; the column is the angular acceleration), at most one per variant.
+// All integrated exactly as the main pulse (model/drive.h).
 struct InputExtraSpec {
     std::string motion, file, column, pivot, sign_convention;
     std::vector<double> axis;           // translation: unit vector, lab frame
@@ -150,6 +151,11 @@ struct InputSpec {
     // translational input only): the measured T1 z translation and T1
     // rotation of a sled test (issue 14), each on the variants it names.
     std::vector<InputExtraSpec> extra;
+    // [input.held]: a body the rig holds fixed in the lab in its initial
+    // pose (Kang 2018 twist: the head in a halo), a weld constraint to
+    // ground; empty if none.
+    std::string held_body;
+    Provenance held_origin;
 };
 
 // The rest origin of `body` in the base's (first body's) frame: the base
@@ -163,7 +169,7 @@ struct ChannelSpec {
     std::string quantity;  // an entry of getChannelQuantityTable() (model/channel_quantities.h)
     std::string body, relative_to, point, joint, component;
     std::string measure;  // point_acceleration: "kinematic" (also if empty) or "accelerometer"
-    std::string cut;      // section loads: "below_body" (the default) or "above_body"; empty otherwise
+    std::string cut;      // section loads: "below_body" (the default), "above_body", or either + "_spine"; empty otherwise
     double sign = 1;
     bool compare = true;     // scored against the reference
     std::string convention;  // words: what positive means
@@ -308,7 +314,7 @@ struct DiagnosisSpec {
     std::string upper_joint;                                    // joint of the head (upper_joint_compliance)
     std::string head_body = "head";                             // body for added_head_mass
     // The axis the input bends the neck about, in the 6x6 elements' frames:
-    // "x" (lateral bending), "y" (flexion) or "" (not stated: the effect
+    // "x" (lateral bending), "y" (flexion), "z" (axial rotation) or "" (not stated: the effect
     // segment_end_stiffening does not apply).
     std::string bending_axis;
     double noise_db = 30;  // the case's noise model: white, SNR in dB

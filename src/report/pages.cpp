@@ -417,10 +417,16 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
       << badge(cs.input.origin.kind) << " " << esc(cs.input.origin.source) << "<br><small>sign: "
       << esc(cs.input.sign_convention) << "</small></li>";
     for (const auto& x : cs.input.extra)
-        h << "<li>Further input (" << esc(x.motion == "translation" ? fmt::format("translation along lab [{}]", fmt::join(x.axis, ", ")) : "pitch about lab y through the origin of " + x.pivot)
+        h << "<li>Further input ("
+          << esc(x.motion == "translation" ? fmt::format("translation along lab [{}]", fmt::join(x.axis, ", "))
+                 : x.motion == "rotation"  ? fmt::format("turn about lab [{:.5g}] through the origin of {}", fmt::join(x.axis, ", "), x.pivot)
+                                           : "pitch about lab y through the origin of " + x.pivot)
           << "; variants " << esc(x.variants.empty() ? std::string("all") : fmt::format("{}", fmt::join(x.variants, ", "))) << ") <code>"
           << esc(x.file) << "</code> column <code>" << esc(x.column) << "</code> " << badge(x.origin.kind) << " "
           << esc(x.origin.source) << "<br><small>sign: " << esc(x.sign_convention) << "</small></li>";
+    if (!cs.input.held_body.empty())
+        h << "<li>Held by the rig: <code>" << esc(cs.input.held_body) << "</code> (welded to the lab where it starts) "
+          << badge(cs.input.held_origin.kind) << " " << esc(cs.input.held_origin.source) << "</li>";
     h << "<li>Reference: " << esc(cs.reference.label) << " " << badge(cs.reference.origin.kind) << " "
       << esc(cs.reference.origin.source) << "</li>";
     {

@@ -48,3 +48,4 @@ neckval_add_test(test_injury_outputs test_injury_outputs.cpp LIBS neckval_pipeli
 
 # Kang 2018 side: the settled start, and the data's base Fy against momentum.
 neckval_add_test(test_kang_side test_kang_side.cpp LIBS neckval_pipeline)
+neckval_add_test(test_kang_twist test_kang_twist.cpp LIBS neckval_pipeline)

@@ -42,5 +42,23 @@ else
   grep -q "ax PMHS 1 -> head_accel_y: 4 digitised points, -1.0 .. 20.0 ms, 1 time back-steps sorted" \
     "$W/out/reference/conventions.txt" || { echo "FAIL good: conventions.txt"; fails=$((fails + 1)); }
 fi
+# Twist mode (twist.csv's layout: one header row of x;y pairs). A curve with
+# too few points is refused with the file and the curve; a good one converts
+# by value: rot at 5 ms between (0, 0) and (10, 20) is 10.
+twist() { printf '\357\273\277rotation;torsion;rot_time;rot\n0;0;0;0\n10;1;10;20\n20;5;20;30\n30;9;30;35\n40;20;40;38\n'; }
+twist | head -3 > "$W/twist_short.csv"
+rm -rf "$W/out"
+python3 "$TOOL" "$W/twist_short.csv" --mode twist --out "$W/out" --map rot=base_rot_z:deg:1 --t-end 10 2> "$W/err" > /dev/null
+if [ $? -ne 2 ] || ! grep -q "twist_short.csv: curve rot has 2 points; expected at least 5" "$W/err" || [ -n "$(find "$W/out" -type f 2>/dev/null)" ]; then
+  echo "FAIL twist_short: $(cat "$W/err")"; fails=$((fails + 1))
+fi
+twist > "$W/twist.csv"
+rm -rf "$W/out"
+if ! python3 "$TOOL" "$W/twist.csv" --mode twist --out "$W/out" --map rot=base_rot_z:deg:1 --t-end 10 > /dev/null 2> "$W/err"; then
+  echo "FAIL twist: $(cat "$W/err")"; fails=$((fails + 1))
+else
+  v=$(grep '^5.0,' "$W/out/reference/mean.csv" | cut -d, -f2)
+  if [ "$v" != "10" ]; then echo "FAIL twist: rot at 5 ms is '$v', expected 10"; fails=$((fails + 1)); fi
+fi
 [ $fails -eq 0 ] && echo "all Kang digitised-file checks pass"
 exit $fails

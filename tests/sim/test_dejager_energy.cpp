@@ -181,3 +181,65 @@ TEST(DejagerModel, EnergyBalanceLateralWithNeutralZoneLawsOnPhiX) {
     EXPECT_LT(b.drift, 1e-3);
     EXPECT_GT(b.max_watched, 1.0);  // N m: the C0-C1 law is engaged (not vacuous)
 }
+
+// A spine-only cut (cut = above_body_spine) against an independent path:
+// above T1 the only spine link is the C7-T1 element, so Newton-Euler on C7
+// and everything above it, less the pull of the muscles from T2 that cross
+// the cut, must be that element's force (model/builder_spatial.h, from its
+// own deformation and rate). Compared as magnitudes (the two are in
+// different axes) on the Kang side test's passive model at 40 ms, mid-pulse.
+// Tolerance 1e-6 N on a force of order 100 N: both are exact at one state,
+// they differ by rounding. The default cut differs by the muscles' pull,
+// which must be more than 0.1 N here (else the check is vacuous).
+TEST(DejagerModel, SpineCutCarriesTheC7T1ElementForce) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-side");
+    SimbodyModel model(cs.modelFor(cs.default_variant), loadDrive(cs));
+    const SimTK::MultibodySystem& sys = model.getSystem();
+    SimTK::State s0 = model.makeInitialState();
+    sys.realize(s0, SimTK::Stage::Acceleration);
+    ChannelSpec cell = channel("section_force", "", "x");
+    cell.body = "T1";
+    cell.measure = "total";
+    // Zeroed at rest, the spine-only cell reads nothing in the initial pose.
+    for (const char* c : {"x", "y", "z"}) {
+        ChannelSpec z = cell;
+        z.component = c;
+        z.measure = "zeroed";
+        z.cut = "above_body_spine";
+        EXPECT_NEAR(model.calcChannel(s0, z), 0.0, 1e-9) << c;
+    }
+    SimTK::RungeKuttaMersonIntegrator integ(sys);
+    integ.setAccuracy(1e-8);
+    integ.initialize(s0);
+    integ.setFinalTime(0.04);
+    while (integ.getTime() < 0.04 - 1e-12) integ.stepTo(0.04);
+    const SimTK::State& s = integ.getState();
+    sys.realize(s, SimTK::Stage::Acceleration);
+    SimTK::Vec3 spine, all, element;
+    for (int k = 0; k < 3; ++k) {
+        const std::string c(1, "xyz"[k]);
+        cell.component = c;
+        cell.cut = "above_body_spine";
+        spine[k] = model.calcChannel(s, cell);
+        cell.cut = "above_body";
+        all[k] = model.calcChannel(s, cell);
+        element[k] = model.calcChannel(s, channel("element6_force", "C7T1", c));
+    }
+    std::printf("at 40 ms: spine cut |F| %.6f N, C7-T1 element |F| %.6f N, muscles' pull %.3f N\n", spine.norm(),
+                element.norm(), (all - spine).norm());
+    EXPECT_GT(element.norm(), 10.0);  // N: mid-pulse, the element is loaded
+    EXPECT_NEAR(spine.norm(), element.norm(), 1e-6);
+    EXPECT_GT((all - spine).norm(), 0.1);
+}
+
+// The twist set-up (cases/kang2018-twist): the base turned about the tilted
+// neck line by the prescribed pin, the head welded to the lab by the halo
+// constraint. The hold does no work (the head does not move), so the same
+// balance must close with the pin's prescribed work in it. Same 1e-3 J.
+TEST(DejagerModel, EnergyBalanceTwistWithTheHeadHeld) {
+    const CaseSpec cs = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-twist");
+    const Balance b = runBalance(cs.modelFor(cs.default_variant), cs);
+    EXPECT_LT(b.drift, 1e-3);
+    EXPECT_GT(b.max_elastic, 1.0);  // J: the twist strains the neck (not vacuous)
+    EXPECT_GT(b.w_motion, 1.0);     // J: the turntable does work on it
+}
