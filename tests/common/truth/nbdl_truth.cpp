@@ -83,6 +83,8 @@ struct Setup {
     int stopLevel = -1;
     double stopAngle = 0, stopK = 0;                 // rad, N m/rad
     double chinAngle = 0, chinK = 0;                 // rad (head pitch relative to T1 from rest), N m/rad
+    bool zone = false;                               // upper_joint_nonlinear: C0-C1's neutral zone
+    double zoneWidth = 0, zoneKEnd = 0;              // rad, N m/rad^2
     double A_factor(double t, double* dfdt) const {  // stiffness_decay's factor on every A at t
         if (dfdt) *dfdt = 0;
         if (id != "stiffness_decay") return 1.0;
@@ -186,6 +188,20 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
         S.muscleK *= mech.param("muscle_stiffness");
     } else if (id == "upper_joint_compliance") {
         S.elements[S.upper].A *= mech.param("factor");  // the level factor: stiffness and damping of C0-C1
+    } else if (id == "upper_joint_nonlinear") {
+        // A compliant upper joint that stiffens at the end of its range
+        // (seed 002's Discussion, its refs 29, 33, 34: low resistance about
+        // the neutral position, then a resistance growing toward the end):
+        // C0-C1's own flexion stiffness (k55, both signs) times the factor,
+        // and beside the element a moment k_end sgn(phi) (|phi| - w)^2 on
+        // its flexion angle beyond the half width w (zero inside; torque and
+        // slope continuous at w), elastic, undamped, not scaled by A.
+        Element& e = S.elements[S.upper];
+        e.k55p *= mech.param("factor");
+        e.k55n *= mech.param("factor");
+        S.zone = true;
+        S.zoneWidth = mech.param("width") * M_PI / 180;
+        S.zoneKEnd = mech.param("k_end");
     } else if (id == "added_head_mass") {
         Body& H = S.bodies[S.head];
         H.ps.push_back({mech.param("mass"), 0.0, H.ps[0].d + V2{mech.param("dx") * 1e-3, 0}});
@@ -319,11 +335,16 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
         if (out) out->phi.push_back(ph);
         if (static_cast<int>(n) == S.upper) myUpper = my;
         if (static_cast<int>(n) == S.c7t1) myC7 = my;
-        double extra = 0;  // out-of-catalog moments at this level, resistive
+        double extra = 0;  // moments beside the element at this level (out-of-catalog ones, the zone), resistive
         if (S.friction > 0) {
             const double mf = S.friction * std::tanh(phr / S.omega0);
             extra += mf;
             Pd += mf * phr;
+        }
+        if (S.zone && static_cast<int>(n) == S.upper && std::abs(ph) > S.zoneWidth) {
+            const double over = std::abs(ph) - S.zoneWidth;  // rad past the zone
+            extra += S.zoneKEnd * (ph > 0 ? 1 : -1) * over * over;
+            U += S.zoneKEnd * over * over * over / 3;
         }
         if (static_cast<int>(n) == S.stopLevel && ph > S.stopAngle) {
             extra += S.stopK * (ph - S.stopAngle);
@@ -482,6 +503,11 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTra
     } else if (id == "upper_joint_compliance") {
         m.params = {{"factor", logUni(g, 0.05, 0.95)}};
         d = "the C0-C1 element's level factor A (its stiffness and damping) times the factor";
+    } else if (id == "upper_joint_nonlinear") {
+        m.params = {{"factor", logUni(g, 0.1, 1.0)}, {"width", uni(g, 1, 30)}, {"k_end", uni(g, 0, 2000)}};
+        d = "C0-C1's flexion stiffness k55 times the factor, and a moment k_end sgn(phi) (|phi| - w)^2 beside the "
+            "element beyond the neutral zone's half width w (written here from the law's definition, applied as a "
+            "moment between the absolute bodies)";
     } else if (id == "added_head_mass") {
         m.params = {{"mass", logUni(g, 0.05, 2)}, {"dx", uni(g, -50, 50)}};
         d = "a point mass on the head's x axis, dx from its cg: a second particle in the head's sums; the sensor stays "
@@ -678,7 +704,9 @@ const std::vector<double>& NbdlTrace::channel(const std::string& name) const {
 const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
     static const std::map<std::string, std::vector<std::string>> m = {
         {"none", {"none"}},
-        {"in_catalog", {"stiffness_decay", "upper_joint_compliance", "added_head_mass", "time_offset", "gravity_offset", "base_rotation"}},
+        {"in_catalog",
+         {"stiffness_decay", "upper_joint_compliance", "added_head_mass", "time_offset", "gravity_offset", "base_rotation",
+          "upper_joint_nonlinear"}},
         {"parameter_only", {"scales"}},
         // flexion_stop is not drawn: at one level of eight it changes the nine
         // channels by 2-5 % (the other levels take the motion; measured).

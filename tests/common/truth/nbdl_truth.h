@@ -53,7 +53,9 @@
 // h = 10 us), the pulse integrated by this file (piecewise linear in a,
 // as the CSV is read); an added head mass is a second particle in the
 // sums, not a recombined mass, centre and inertia, and the head sensor
-// stays at the head's own cg; each mechanism is written here from its
+// stays at the head's own cg; upper_joint_nonlinear's end-range moment is
+// a moment between the absolute head and C1 on the element's flexion
+// angle (not a Simbody mobility force); each mechanism is written here from its
 // physical definition; the out-of-catalog ones (dry friction at every
 // level, the chin meeting the chest, a flexion stop at one level) have no
 // catalog effect.
