@@ -42,6 +42,14 @@ void scoreDiagnosis(TrialOutcome& o, const DiagnosisResult& r, const CaseSpec& c
     const bool gated = r.verdict_whiteness_only == "unexplained" && r.verdict != "unexplained";
     o.verdict_whiteness = gated ? "unexplained" : r.verdict;
     o.confidence_whiteness = gated ? 0 : r.confidence;
+    o.score_before = o.score_after = 0;
+    for (size_t k = 0; k < r.score_before.size() && k < r.score_after.size(); ++k) {
+        o.score_before += r.score_before[k].second;
+        o.score_after += r.score_after[k].second;
+    }
+    for (const auto& c : r.candidates)
+        if (c.id == o.expected)
+            for (size_t k = 0; k < c.fit.names.size() && k < c.fit.x.size(); ++k) o.expected_fit.push_back({c.fit.names[k], c.fit.x[k]});
     if (o.kind == "in_catalog") {
         const ModelSpec base = cs.modelFor(cs.default_variant);
         const auto ps = findEffectParams(o.expected, cs, base, nullptr);
@@ -71,7 +79,8 @@ DiagnosisResult diagnoseBlind(const CaseSpec& c, const Reference& ref, const Noi
     CaseSpec cs = c;
     cs.scoring.cfc = noise.cfc;
     DiagnoseOptions opt;
-    opt.jobs = 1;
+    opt.jobs = rq.jobs;
+    opt.effects = rq.effects;
     opt.quick = rq.quick;
     opt.windows = 0;
     opt.held_out = rq.held_out;

@@ -24,6 +24,8 @@ struct TrialRequest {
     std::string path = "independent";  // "independent" | "synthesize" (the catalog's own effect and simulate())
     bool quick = true;                 // the diagnosis's quick budget (as the ctest draws)
     bool held_out = true;              // the diagnosis's held-out check (DiagnoseOptions::held_out)
+    std::vector<std::string> effects;  // the candidates searched (DiagnoseOptions::effects; empty: every applicable one)
+    int jobs = 1;                      // the diagnosis's threads (its results do not depend on them)
 };
 
 struct TrialOutcome {
@@ -39,6 +41,12 @@ struct TrialOutcome {
     // Any wrong verdict with confidence >= 0.95: also a confident none or
     // recalibrate over a hidden effect, which names nothing.
     bool wrong_verdict_confident = false;
+    // ISO/TS 18571 scores summed over the compared channels, before (the
+    // model as given) and after (the best candidate's fit, best_id): the gain.
+    double score_before = NAN, score_after = NAN;
+    // The expected effect's fitted parameters (names and values in the
+    // catalog's units; empty when it was not a candidate).
+    std::vector<std::pair<std::string, double>> expected_fit;
     double wall_seconds = 0;
     bool skipped = false;     // the path cannot make this truth (synthesize: no catalog effect)
     std::string verdict_bic;  // before the held-out check (the same fits: BIC alone)
