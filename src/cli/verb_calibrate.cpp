@@ -56,6 +56,10 @@ void addCalibrateVerb(CLI::App& app) {
         ->delimiter(',');
     cmd->add_option("--out", *out, "parameter-set file to write (TOML)")->required();
     cmd->add_option("--name", *name, "the set's name (default: the file name)");
+    auto start = std::make_shared<std::string>();
+    cmd->add_option("--start", *start,
+                    "start the fit from this parameter-set file's values (free parameters of the same name; "
+                    "the others at their nominal values)");
     cmd->add_flag("--quick", *quick, "fewer evaluations (tests): 4 CMA-ES iterations, 25 BOBYQA evaluations");
     cmd->add_option("--cma-iterations", *cma, "CMA-ES iterations (global stage)")->check(CLI::Range(0, 1000));
     cmd->add_option("--polish-evals", *polish, "BOBYQA evaluations (local polish)")->check(CLI::Range(1, 100000));
@@ -86,6 +90,8 @@ void addCalibrateVerb(CLI::App& app) {
         o.polish_evals = *quick ? 25 : *polish;
         if (*quick) o.command += " --quick";
         o.jobs = *jobs;
+        o.start_file = *start;
+        if (!start->empty()) o.command += " --start " + *start;
         const auto t0 = std::chrono::steady_clock::now();
         o.progress = [t0](const std::string& s) {
             std::fprintf(stderr, "  [%6.1f s] %s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), s.c_str());

@@ -14,6 +14,8 @@
 #include "diagnose/effects.h"
 #include "io/csv.h"
 #include "io/parallel.h"
+#include "io/param_set.h"
+#include "io/units.h"
 #include "io/spec_io.h"
 #include "pipeline/run_case.h"
 #include "signal/resample.h"
@@ -279,6 +281,15 @@ ParamSet calibrateCases(const std::vector<CalibrationCase>& cases, const Calibra
 
     std::vector<double> x0;
     for (const auto& f : freeParams) x0.push_back(f.mode == "scale" ? 1.0 : p0.nominal.params.at(f.params[0]).scalar());
+    if (!o.start_file.empty()) {
+        const ParamSet start = readParamSet(o.start_file);
+        resolveParamSet(start, p0.nominal, freeParams);  // throws if it was made for another model
+        for (size_t i = 0; i < freeParams.size(); ++i)
+            for (const auto& f : start.free)
+                if (f.name == freeParams[i].name && f.mode == freeParams[i].mode)
+                    x0[i] = std::clamp(f.mode == "scale" ? f.value : f.value * parseUnit(f.unit).to_si, freeParams[i].lo, freeParams[i].hi);
+        say("starting from " + o.start_file);
+    }
     say("seed parameters");
     const Evaluation e0 = joint.evaluate(x0);
     if (!e0.ok) throw std::runtime_error("calibrate: the seed parameters do not integrate: " + e0.failure);

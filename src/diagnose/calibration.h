@@ -68,6 +68,11 @@ struct CalibrationOptions {
     int cma_iterations = 12;
     int polish_evals = 60;
     int jobs = 1;  // cases evaluated side by side
+    // A parameter-set file to start the fit from (`--start`): each free
+    // parameter of the same name and mode starts at the set's value (the set
+    // checked against the first case's model as `--params` checks it; the
+    // others start at their nominal values). "" : every one at its nominal.
+    std::string start_file;
     std::function<void(const std::string&)> progress;
 };
 

@@ -354,8 +354,8 @@ std::vector<std::string> findEffectJoints(const CaseSpec& cs, const ModelSpec& m
     if (!cs.diagnosis.joints.empty()) return cs.diagnosis.joints;
     std::vector<std::string> out;
     std::set<std::string> seen;
-    for (const auto& l : m.laws)
-        if (seen.insert(l.joint).second) out.push_back(l.joint);
+    for (const auto& l : m.laws)  // a contact between two bodies (rotational_stop) is no joint
+        if (!l.isBodyPair() && seen.insert(l.joint).second) out.push_back(l.joint);
     for (const auto& j : m.elements6)
         if (seen.insert(j).second) out.push_back(j);
     return out;

@@ -131,16 +131,35 @@ void readLawParams(const TomlTable& t, const std::string& type, const std::strin
 // One [[law]] table (the model's, or a variant's [[variant.NAME.add_law]]):
 // its joint, type, coordinate and all required parameters, into `params`
 // (which must not already hold a parameter of that joint and name).
-JointLawSpec readJointLaw(const TomlTable& l, const std::set<std::string>& jointNames, ParamMap& params) {
+// A relative_rotation law (rotational_stop) acts between two bodies: it has
+// `name` (its parameters' prefix, neither a joint's nor a body's name),
+// `body` and `relative_to` instead of `joint`, and no coordinate.
+JointLawSpec readJointLaw(const TomlTable& l, const std::set<std::string>& jointNames,
+                          const std::set<std::string>& bodyNames, ParamMap& params) {
     JointLawSpec ls;
-    ls.joint = l.str("joint");
     ls.type = l.str("type");
-    if (!jointNames.count(ls.joint)) l.fail("joint", "'" + ls.joint + "' names no joint");
     try {
         findJointLaw(ls.type);
     } catch (const std::invalid_argument& e) {
         l.fail("type", e.what());
     }
+    if (findJointLaw(ls.type).coordinate == "relative_rotation") {
+        l.allowOnly({"name", "type", "description", "body", "relative_to", "axis", "stop_angle", "stop_k", "stop_h"});
+        ls.joint = l.str("name");
+        if (jointNames.count(ls.joint) || bodyNames.count(ls.joint))
+            l.fail("name", "'" + ls.joint + "' is a joint or body name; expected the contact's own name");
+        ls.body = l.str("body");
+        ls.relative_to = l.str("relative_to");
+        if (!bodyNames.count(ls.body)) l.fail("body", "'" + ls.body + "' names no body");
+        if (!bodyNames.count(ls.relative_to)) l.fail("relative_to", "'" + ls.relative_to + "' names no body");
+        if (ls.body == ls.relative_to) l.fail("relative_to", "'" + ls.relative_to + "' is the body itself; expected another body");
+        ls.axis = l.has("axis") ? l.str("axis") : "y";
+        if (ls.axis != "x" && ls.axis != "y" && ls.axis != "z") l.fail("axis", "'" + ls.axis + "'; expected x, y or z");
+        readLawParams(l, ls.type, ls.joint, params, true, {"name", "type", "description", "body", "relative_to", "axis"});
+        return ls;
+    }
+    ls.joint = l.str("joint");
+    if (!jointNames.count(ls.joint)) l.fail("joint", "'" + ls.joint + "' names no joint");
     ls.coordinate = l.str("coordinate", false);
     if (!ls.coordinate.empty() && ls.coordinate != "rotation_x" && ls.coordinate != "rotation_z")
         l.fail("coordinate", "'" + ls.coordinate + "'; expected rotation_x or rotation_z (a bushing6's phi_x or phi_z), or none");
@@ -350,7 +369,7 @@ ModelSpec loadModel(const std::string& path) {
         m.bodies.push_back(bs);
     }
     for (const TomlTable& l : top.arrayOfTables("law", false))
-        m.laws.push_back(readJointLaw(l, jointNames, m.params));
+        m.laws.push_back(readJointLaw(l, jointNames, names, m.params));
     readSpatialParts(top, m, jointNames, names);
     return m;
 }
@@ -916,12 +935,13 @@ CaseSpec loadCase(const std::string& case_dir) {
             // name, the model's own laws included). Read before the free
             // parameters so that those may name the added laws' parameters.
             {
-                std::set<std::string> jointNames;
-                for (const auto& b : cs.model.bodies) jointNames.insert(b.joint_name);
+                std::set<std::string> jointNames, bodyNames;
+                bodyNames.insert("ground");
+                for (const auto& b : cs.model.bodies) jointNames.insert(b.joint_name), bodyNames.insert(b.name);
                 ParamMap all = cs.model.params;
                 for (const TomlTable& l : v.arrayOfTables("add_law", false)) {
                     const ParamMap before = all;
-                    vs.laws.push_back(readJointLaw(l, jointNames, all));
+                    vs.laws.push_back(readJointLaw(l, jointNames, bodyNames, all));
                     for (const auto& [k, p] : all)
                         if (!before.count(k)) vs.law_params[k] = p;
                 }

@@ -10,9 +10,12 @@
 #include "model/builder_impl.h"
 #include "model/builder_spatial.h"
 #include "model/force_laws.h"
+#include "model/spatial_laws.h"
 
 namespace neckval {
 using namespace SimTK;
+using builder_detail::BodyPairLawEntry;
+using builder_detail::BodyPairLawForce;
 using builder_detail::JointLawForce;
 using builder_detail::LawEntry;
 using builder_detail::vec3;
@@ -107,6 +110,68 @@ private:
     const GeneralForceSubsystem& forces_;
     std::vector<LawEntry>* entries_;
     mutable SubsystemIndex sx_;  // the force subsystem's, set in realizeTopology
+};
+
+// The relative_rotation laws: the angle th is the first Bryant angle a of
+// Rinc = R_PB ~R0 = Ry(a) Rz(b) Rx(c) (in P's axes, as the rotation_bryant
+// channel), its rate om = n . w / (n . y) with w the angular velocity of B
+// relative to P in P and n = z1 x x2 (z1 = Ry(a) z, x2 = Ry(a) Rz(b) x; n . y
+// = cos b): the torque T = -tau n / (n . y) on B (+T on P) does the work
+// -tau om exactly, so the elastic part is conservative in 3-D too.
+class BodyPairLawForce : public Force::Custom::Implementation {
+public:
+    BodyPairLawForce(const SimbodyMatterSubsystem& matter, const std::vector<BodyPairLawEntry>* entries)
+        : matter_(matter), entries_(entries) {}
+
+    struct Kin {
+        double th = 0, om = 0;
+        Vec3 dir_G;  // n / (n . y), in ground
+    };
+    Kin calcKin(const State& s, const BodyPairLawEntry& e) const {
+        const MobilizedBody& B = matter_.getMobilizedBody(e.body);
+        const MobilizedBody& P = matter_.getMobilizedBody(e.parent);
+        const Rotation& R_GP = P.getBodyRotation(s);
+        const Rotation Rinc = e.C * (~R_GP * B.getBodyRotation(s) * ~e.R0) * ~e.C;  // the law's axis as y
+        double M[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) M[i][j] = Rinc[i][j];
+        double a, b, c;
+        calcBryantYZX(M, a, b, c);
+        const Vec3 z1(std::sin(a), 0, std::cos(a));
+        const Vec3 x2(std::cos(a) * std::cos(b), std::sin(b), -std::sin(a) * std::cos(b));
+        const Vec3 n = cross(z1, x2);
+        const Vec3 dir = n / n[1];
+        const Vec3 w_P = e.C * (~R_GP * (B.getBodyAngularVelocity(s) - P.getBodyAngularVelocity(s)));
+        return {a, dot(dir, w_P), R_GP * (~e.C * dir)};
+    }
+    double calcTau(const State& s, const BodyPairLawEntry& e, const Kin& k) const {
+        const LawValues v = e.time_varying ? e.evaluate(s.getTime()) : e.values;
+        return e.law->torque(v, k.th, k.om, HysteresisAnchor{});
+    }
+    double calcElastic(const State& s, const BodyPairLawEntry& e) const {
+        const LawValues v = e.time_varying ? e.evaluate(s.getTime()) : e.values;
+        return e.law->elastic_energy(v, calcKin(s, e).th);
+    }
+    double calcDissipationPower(const State& s, const BodyPairLawEntry& e) const {
+        const LawValues v = e.time_varying ? e.evaluate(s.getTime()) : e.values;
+        const Kin k = calcKin(s, e);
+        return (e.law->torque(v, k.th, k.om, HysteresisAnchor{}) - e.law->elastic_torque(v, k.th)) * k.om;
+    }
+    void calcForce(const State& s, Vector_<SpatialVec>& bodyForces, Vector_<Vec3>&, Vector&) const override {
+        for (const auto& e : *entries_) {
+            const Kin k = calcKin(s, e);
+            const double tau = calcTau(s, e, k);
+            if (tau == 0) continue;
+            bodyForces[e.body][0] -= tau * k.dir_G;
+            bodyForces[e.parent][0] += tau * k.dir_G;
+        }
+    }
+    Real calcPotentialEnergy(const State&) const override { return 0; }  // in SimbodyModel::calcEnergy
+    bool dependsOnlyOnPositions() const override { return false; }
+
+private:
+    const SimbodyMatterSubsystem& matter_;
+    const std::vector<BodyPairLawEntry>* entries_;
 };
 
 }  // namespace builder_detail
@@ -259,6 +324,24 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         first = false;
     }
     for (const auto& l : spec.laws) {
+        if (l.isBodyPair()) {
+            BodyPairLawEntry e;
+            e.name = l.joint;
+            e.law = &findJointLaw(l.type);
+            e.body = m.mob(l.body).getMobilizedBodyIndex();
+            // C e_axis = e_y: y -> y (identity), z -> y (x -> z, y -> x), x -> y (y -> z, z -> x).
+            if (l.axis == "z") e.C = Rotation(Mat33(0, 1, 0, 0, 0, 1, 1, 0, 0), true);
+            else if (l.axis == "x") e.C = Rotation(Mat33(0, 0, 1, 1, 0, 0, 0, 1, 0), true);
+            e.parent = m.mob(l.relative_to).getMobilizedBodyIndex();
+            for (const auto& info : e.law->params) {
+                const auto pit = spec.params.find(l.joint + "." + info.name);
+                e.params.push_back(pit == spec.params.end() ? Param{} : pit->second);
+                if (pit != spec.params.end() && pit->second.of_time) e.time_varying = true;
+            }
+            e.values = e.evaluate(0);
+            m.pairLaws.push_back(std::move(e));
+            continue;
+        }
         LawEntry e;
         e.joint = l.joint;
         e.law = &findJointLaw(l.type);
@@ -290,8 +373,19 @@ SimbodyModel::SimbodyModel(const ModelSpec& spec, const BaseDrive& drive)
         m.lawForce = force;
         Force::Custom(m.forces, force);
     }
+    if (!m.pairLaws.empty()) {
+        auto* force = new BodyPairLawForce(m.matter, &m.pairLaws);
+        m.pairForce = force;
+        Force::Custom(m.forces, force);
+    }
     m.spatial = std::make_unique<spatial::SpatialParts>(m.matter, m.forces, spec, m.bodyIx);
     m.system.realizeTopology();
+    if (!m.pairLaws.empty()) {  // the rest orientations: the nominal geometry
+        State ds0 = m.system.getDefaultState();
+        m.system.realize(ds0, Stage::Position);
+        for (auto& e : m.pairLaws)
+            e.R0 = ~m.matter.getMobilizedBody(e.parent).getBodyRotation(ds0) * m.matter.getMobilizedBody(e.body).getBodyRotation(ds0);
+    }
     m.spatial->initialize(m.system);
     // The laws' q and u slots: assigned at Model stage (the default state's).
     const State& ds = m.system.getDefaultState();
@@ -394,6 +488,10 @@ EnergyBreakdown SimbodyModel::calcEnergy(const State& s) const {
         const double tau = m.lawForce->calcTau(s, le, nullptr);
         // Non-elastic part of the torque times rate: the dissipated power.
         e.dissipation_power += (tau - m.lawForce->calcElasticTau(s, le)) * om;
+    }
+    for (const auto& pe : m.pairLaws) {
+        e.elastic += m.pairForce->calcElastic(s, pe);
+        e.dissipation_power += m.pairForce->calcDissipationPower(s, pe);
     }
     e.elastic += m.spatial->calcElasticEnergy(s);
     e.dissipation_power += m.spatial->calcDissipationPower(s);

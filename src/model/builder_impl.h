@@ -57,7 +57,31 @@ struct LawEntry {
     }
 };
 
-class JointLawForce;  // builder.cpp: the laws as one Force::Custom
+// One relative_rotation law (rotational_stop): a torque between two bodies
+// on the first Bryant angle (y, z, x) of `body` relative to `parent`, from
+// their relative orientation in the nominal geometry (R0, the default
+// state's).
+struct BodyPairLawEntry {
+    SimTK::MobilizedBodyIndex body, parent;
+    std::string name;
+    const JointLawInfo* law = nullptr;
+    std::vector<Param> params;
+    SimTK::Rotation R0;  // ~R_G,parent R_G,body at rest
+    // Relabels the law's axis as y (the cyclic permutation taking the order
+    // (axis, next, next) to (y, z, x)): C e_axis = e_y.
+    SimTK::Rotation C;
+    LawValues values;  // at t = 0 (constant laws)
+    bool time_varying = false;
+    LawValues evaluate(double t) const {
+        LawValues v(params.size());
+        for (size_t i = 0; i < params.size(); ++i)
+            v[i] = params[i].value.empty() ? law->params[i].default_value : params[i].at(t);
+        return v;
+    }
+};
+
+class JointLawForce;     // builder.cpp: the laws as one Force::Custom
+class BodyPairLawForce;  // builder.cpp: the relative_rotation laws
 
 // A channel with its names looked up: what its quantity's function
 // (model/channel_quantity_entries.h) made of the channel's bodies,
@@ -84,6 +108,8 @@ struct SimbodyModel::Impl {
     std::map<std::string, Coordinate> coords;  // "<joint>.rotation" / "<joint>.translation"
     std::vector<LawEntry> laws;
     const JointLawForce* lawForce = nullptr;
+    std::vector<builder_detail::BodyPairLawEntry> pairLaws;
+    const builder_detail::BodyPairLawForce* pairForce = nullptr;
     SimTK::Vec3 gravity;
     std::map<std::string, SimTK::Vec3> initialInRef;  // "<body>.<point>|<ref>" -> p at t=0
     std::unique_ptr<spatial::SpatialParts> spatial;   // seed 002's 3-D parts and quantities

@@ -150,6 +150,21 @@ double calcNeutralZoneElasticEnergy(const NeutralZoneParams& p, double th) {
     return 0.5 * p.k * th * th + p.k_end * e * e * e / 3.0;
 }
 
+double calcRotationalStopElasticTorque(const RotationalStopParams& p, double th) {
+    return th > p.th_c ? p.k * (th - p.th_c) : 0.0;
+}
+
+double calcRotationalStopTorque(const RotationalStopParams& p, double th, double om) {
+    const double e = th - p.th_c;
+    if (!(e > 0)) return 0.0;
+    return std::max(0.0, p.k * e * (1.0 + p.h * om));
+}
+
+double calcRotationalStopElasticEnergy(const RotationalStopParams& p, double th) {
+    const double e = std::max(0.0, th - p.th_c);
+    return 0.5 * p.k * e * e;
+}
+
 std::string LawParamInfo::findProblem(double x) const {
     switch (bound) {
         case ParamBound::positive:
@@ -323,6 +338,18 @@ std::vector<JointLawInfo> makeJointLawTable() {
                       true, Bd::non_negative, Ro::stiffness},
                      {&NeutralZoneParams::c, "nz_c", "N m s/rad", "viscous damping", false, Bd::non_negative, Ro::damping}})
                     .make(calcNeutralZoneTorque, calcNeutralZoneElasticEnergy, calcNeutralZoneElasticTorque));
+
+    // Roles none: the diagnosis' stiffness and damping effects act on the
+    // neck's joints; a contact is not one (its own effect sets it).
+    t.push_back(LawBuilder<RotationalStopParams>(
+                    "rotational_stop", "relative_rotation",
+                    "unilateral rotational stop between two bodies, Hunt-Crossley damped (chin-chest contact, end of the flexion range)",
+                    "textbook; Hunt & Crossley 1975",
+                    {{&RotationalStopParams::th_c, "stop_angle", "rad",
+                      "rotation of body relative to relative_to (from rest) at which the contact closes", true, Bd::any},
+                     {&RotationalStopParams::k, "stop_k", "N m/rad", "contact stiffness beyond the stop angle", true},
+                     {&RotationalStopParams::h, "stop_h", "s/rad", "Hunt-Crossley damping: tau = k e (1 + h om)", false}})
+                    .make(calcRotationalStopTorque, calcRotationalStopElasticEnergy, calcRotationalStopElasticTorque));
     return t;
 }
 

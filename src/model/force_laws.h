@@ -148,6 +148,37 @@ double calcNeutralZoneTorque(const NeutralZoneParams& p, double th, double om);
 double calcNeutralZoneElasticTorque(const NeutralZoneParams& p, double th);
 double calcNeutralZoneElasticEnergy(const NeutralZoneParams& p, double th);
 
+// Unilateral rotational stop between two bodies: the lumped contact of the
+// chin on the chest, or the end of the flexion range of the neck as a whole
+// (ligaments, facets, the soft tissue in front of the spine), acting on the
+// rotation th of one body relative to another from rest (model/builder.h:
+// the first Bryant angle, order y, z, x, of `body` in `relative_to`'s frame,
+// both taken from the model's nominal geometry), with th_c the angle at which
+// the contact closes:
+//   e = th - th_c
+//   tau = max(0, k e (1 + h om))      e > 0 (closed)
+//   tau = 0                           e <= 0 (open)
+// Hunt-Crossley damping (h [s/rad]): the damping grows with the
+// penetration, so the torque is continuous at contact (no jump c om on
+// impact) and it never pulls (the max: a unilateral contact lets go).
+// Closed forms (tests/model/test_rotational_stop): a free rotor of inertia
+// I meeting the elastic stop (h = 0) at om0 penetrates om0 sqrt(I / k),
+// stays in contact pi sqrt(I / k) and leaves at -om0; statically, under a
+// moment M > 0 the stop deflects e = M / k. The dissipated power is
+// (tau - k e) om >= 0. In files: stop_angle, stop_k, stop_h, with
+// `body` and `relative_to` naming the two bodies ([[law]] name = "...":
+// the parameters are "<name>.stop_angle" ...).
+// Limits: one angle (flexion about y; the sagittal NBDL runs), no contact
+// geometry (the chin point and chest surface are not modelled: where the
+// chin touches depends on the head's translation too, which a point-plane
+// contact would see and this law does not), linear in the penetration.
+struct RotationalStopParams {
+    double th_c = 0, k = 0, h = 0;  // rad, N m/rad, s/rad
+};
+double calcRotationalStopTorque(const RotationalStopParams& p, double th, double om);
+double calcRotationalStopElasticTorque(const RotationalStopParams& p, double th);
+double calcRotationalStopElasticEnergy(const RotationalStopParams& p, double th);
+
 // ---- The joint-law table ---------------------------------------------
 // One entry per law: what the loader validates, the builder applies, the
 // diagnosis scales and docs/case-format.md lists. Adding a law is one entry
@@ -182,8 +213,12 @@ struct LawParamInfo {
 using LawValues = std::vector<double>;
 
 struct JointLawInfo {
-    std::string type;        // as in [[law]] type
-    std::string coordinate;  // "rotation" (torque about a pin) or "translation" (force along a slide)
+    std::string type;  // as in [[law]] type
+    // "rotation" (torque about a pin), "translation" (force along a slide) or
+    // "relative_rotation" (a torque between two bodies that need not share a
+    // joint, on the rotation of one relative to the other: [[law]] name,
+    // body and relative_to instead of joint).
+    std::string coordinate;
     std::string summary, source;
     std::vector<LawParamInfo> params;
     bool has_history = false;  // keeps a hysteresis anchor (a discrete state variable)

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace neckval {
@@ -73,13 +74,27 @@ struct BodySpec {
 };
 
 struct JointLawSpec {
-    std::string joint;  // joint_name of a body
-    std::string type;   // an entry of getJointLawTable() (model/force_laws.h)
+    JointLawSpec() = default;
+    JointLawSpec(std::string joint_, std::string type_, std::string coordinate_ = "")
+        : joint(std::move(joint_)), type(std::move(type_)), coordinate(std::move(coordinate_)) {}
+    // joint_name of a body; for a "relative_rotation" law (a contact between
+    // two bodies, e.g. rotational_stop) the law's own name, which its
+    // parameters are filed under ("<name>.<param>").
+    std::string joint;
+    std::string type;  // an entry of getJointLawTable() (model/force_laws.h)
     // The coordinate it acts on when the joint has several of its kind: ""
     // (the law's own: a bushing6's flexion phi_y for a rotation law),
     // "rotation_x" (a bushing6's lateral bending phi_x) or "rotation_z" (its
     // axial rotation phi_z).
     std::string coordinate;
+    // A relative_rotation law: the body that turns and the body it turns
+    // relative to (its rotation is the law's angle). Empty otherwise.
+    std::string body, relative_to;
+    // The axis (of relative_to's frame) the angle turns about: "y" (the
+    // first Bryant angle of the order y, z, x, as the rotation_bryant
+    // channel), "z" (order z, x, y: a planar model) or "x" (order x, y, z).
+    std::string axis = "y";
+    bool isBodyPair() const { return !body.empty(); }
     // Parameters under "<joint>.<name>", the list fixed by the type.
 };
 

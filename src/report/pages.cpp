@@ -495,7 +495,8 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
             if (!vs.laws.empty()) {
                 std::string laws;
                 for (const auto& l : vs.laws)
-                    laws += (laws.empty() ? "" : ", ") + l.type + " on " + l.joint +
+                    laws += (laws.empty() ? "" : ", ") + l.type + " " +
+                            (l.isBodyPair() ? l.joint + " (" + l.body + " relative to " + l.relative_to + ")" : "on " + l.joint) +
                             (l.coordinate.empty() ? "" : " (" + l.coordinate + ")");
                 h << "<p>Laws this variant adds to the model: " << esc(laws) << " (their parameters below).</p>\n";
             }

@@ -8,3 +8,4 @@ neckval_add_test(test_base_motion test_base_motion.cpp LIBS neckval_io neckval_m
 neckval_add_test(test_element_time_varying test_element_time_varying.cpp LIBS neckval_io neckval_model)
 neckval_add_test(test_muscle_hill test_muscle_hill.cpp LIBS neckval_model_spec)
 neckval_add_test(test_section_loads test_section_loads.cpp LIBS neckval_io neckval_model)
+neckval_add_test(test_rotational_stop test_rotational_stop.cpp LIBS neckval_io neckval_model)

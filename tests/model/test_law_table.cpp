@@ -13,17 +13,21 @@ namespace {
 TEST(LawTable, EveryLawHasItsFunctionsAndUniqueParameterNames) {
     for (const auto& l : getJointLawTable()) {
         SCOPED_TRACE(l.type);
-        EXPECT_TRUE(l.coordinate == "rotation" || l.coordinate == "translation");
+        EXPECT_TRUE(l.coordinate == "rotation" || l.coordinate == "translation" || l.coordinate == "relative_rotation");
         EXPECT_TRUE(l.torque && l.elastic_energy && l.elastic_torque);
         EXPECT_EQ(bool(l.update_history), l.has_history);
         std::set<std::string> names;
-        int damping = 0;
+        int damping = 0, roles = 0;
         for (const auto& p : l.params) {
             EXPECT_TRUE(names.insert(p.name).second) << p.name;
             EXPECT_FALSE(p.si_unit.empty()) << p.name;
             damping += p.role == ParamRole::damping;
+            roles += p.role != ParamRole::none;
         }
-        EXPECT_EQ(damping, 1) << "the damping effects scale exactly one parameter per law";
+        // A contact between two bodies is no joint: the joint effects'
+        // stiffness and damping scales must not reach it.
+        if (l.coordinate == "relative_rotation") EXPECT_EQ(roles, 0) << "a contact's parameters have no joint role";
+        else EXPECT_EQ(damping, 1) << "the damping effects scale exactly one parameter per law";
     }
     EXPECT_THROW(findJointLaw("maxwell"), std::invalid_argument);
 }
