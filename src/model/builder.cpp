@@ -462,6 +462,9 @@ void SimbodyModel::setHistory(State& s, const std::vector<double>& h) const {
 }
 
 double SimbodyModel::Impl::calcLawTau(const State& s, const LawEntry& e) const { return lawForce->calcTau(s, e, nullptr); }
+double SimbodyModel::Impl::calcPairLawTau(const State& s, const BodyPairLawEntry& e) const {
+    return pairForce->calcTau(s, e, pairForce->calcKin(s, e));
+}
 
 void SimbodyModel::calcElementStiffnessDamping(const State& s, Matrix& K, Matrix& D) const {
     const int nu = s.getNU();

@@ -91,6 +91,18 @@ PreparedChannel prepareJointLaw(const Impl& m, const ChannelSpec& ch, bool rot) 
     }};
 }
 PreparedChannel prepareJointMoment(const Impl& m, const ChannelSpec& ch) { return prepareJointLaw(m, ch, true); }
+// A relative_rotation law's torque (it reads the two bodies' rotations and
+// angular velocities: stage Velocity); 0 in a variant without the law.
+PreparedChannel prepareContactMoment(const Impl& m, const ChannelSpec& ch) {
+    std::vector<const builder_detail::BodyPairLawEntry*> pairs;
+    for (const auto& e : m.pairLaws)
+        if (e.name == ch.joint) pairs.push_back(&e);
+    return {[&m, pairs](const State& s) {
+        double v = 0;
+        for (const auto* e : pairs) v += m.calcPairLawTau(s, *e);
+        return v;
+    }};
+}
 PreparedChannel prepareJointForce(const Impl& m, const ChannelSpec& ch) { return prepareJointLaw(m, ch, false); }
 
 // About z, minus relative_to's if given.

@@ -123,6 +123,7 @@ struct SimbodyModel::Impl {
     void solveEquilibrium();
     // The laws' resistive moment (force) of entry e at s (builder.cpp).
     double calcLawTau(const SimTK::State& s, const LawEntry& e) const;
+    double calcPairLawTau(const SimTK::State& s, const builder_detail::BodyPairLawEntry& e) const;  // builder.cpp
 
     const SimTK::MobilizedBody& mob(const std::string& body) const {
         if (body == "ground") return matter.getGround();

@@ -17,6 +17,7 @@ NECKVAL_CHANNEL_QUANTITY(prepareBodyAngle, {"body_angle", "rad", "rotation of `b
 NECKVAL_CHANNEL_QUANTITY(prepareJointAngle, {"joint_angle", "rad", "the joint's pin angle (its initial value if locked)", -1, U, U, U, R, {}, {}, "", {}})
 NECKVAL_CHANNEL_QUANTITY(prepareJointSlide, {"joint_slide", "m", "the joint's slide (its initial value if locked)", -1, U, U, U, R, {}, {}, "", {}})
 NECKVAL_CHANNEL_QUANTITY(prepareJointMoment, {"joint_moment", "N m", "the joint laws' resistive torque (positive opposes positive joint angle; 0 if locked)", -1, U, U, U, R, {}, {}, "", {}})
+NECKVAL_CHANNEL_QUANTITY(prepareContactMoment, {"contact_moment", "N m", "the torque of the relative_rotation law (rotational_stop) named by `joint`, >= 0 (0 while the contact is open)", 1, U, U, U, R, {}, {}, "", {}})
 NECKVAL_CHANNEL_QUANTITY(prepareJointForce, {"joint_force", "N", "the joint laws' resistive force along the slide (positive opposes positive slide)", -1, U, U, U, R, {}, {}, "", {}})
 NECKVAL_CHANNEL_QUANTITY(preparePointAcceleration, {"point_acceleration", "m/s^2", "acceleration of `point` of `body`", 2, R, O, O, U, kXyzr, kMeasures,
                                                     "`point` default com; `relative_to` the frame of the components (default world); `measure` kinematic "
