@@ -88,7 +88,7 @@ struct Balance {
     double max_watched = 0;  // largest |value| of the watched channel, if any
 };
 
-Balance runBalance(const ModelSpec& spec, const CaseSpec& cs, const ChannelSpec* watch = nullptr) {
+Balance runBalance(const ModelSpec& spec, const CaseSpec& cs, const ChannelSpec* watch = nullptr, double tEnd = 0.15) {
     SimbodyModel model(spec, loadDrive(cs));
     const SimTK::MultibodySystem& sys = model.getSystem();
     SimTK::State s0 = model.makeInitialState();
@@ -98,7 +98,7 @@ Balance runBalance(const ModelSpec& spec, const CaseSpec& cs, const ChannelSpec*
     integ.setConstraintTolerance(1e-8);
     integ.setAllowInterpolation(false);
     integ.initialize(s0);
-    const double dt = 2e-5, tEnd = 0.15;
+    const double dt = 2e-5;
     const int n = static_cast<int>(std::lround(tEnd / dt));
     EnergyBreakdown prev = model.calcEnergy(integ.getState());
     const double e0 = prev.kinetic + prev.gravity + prev.elastic;
@@ -180,4 +180,22 @@ TEST(DejagerModel, EnergyBalanceLateralWithNeutralZoneLawsOnPhiX) {
     std::printf("largest C0-C1 law torque %.2f N m\n", b.max_watched);
     EXPECT_LT(b.drift, 1e-3);
     EXPECT_GT(b.max_watched, 1.0);  // N m: the C0-C1 law is engaged (not vacuous)
+}
+
+// The chin-chest stop (law rotational_stop between the head and T1, variant
+// calibrated_stop: params/nbdl-frontal-stop.toml, active muscles, gravity
+// equilibrium) closes at 156.5 ms: 0-190 ms so that the balance sees it
+// loaded. The stop's torque is the generalized force of the head's
+// rotation relative to T1 (model/builder.cpp) and its elastic energy and
+// Hunt-Crossley dissipation are in calcEnergy, else the balance drifts by
+// the contact's work (its peak moment ~21 N m over ~0.07 rad: ~0.7 J stored,
+// far above the 1e-3 J tolerance).
+TEST(DejagerModel, EnergyBalanceFrontalWithTheChinChestStop) {
+    const CaseSpec cs = frontal();
+    ChannelSpec stop = channel("contact_moment", "chin_chest", "");
+    stop.component = "";
+    const Balance b = runBalance(cs.modelFor("calibrated_stop"), cs, &stop, 0.19);
+    std::printf("largest chin-chest torque %.2f N m\n", b.max_watched);
+    EXPECT_LT(b.drift, 1e-3);
+    EXPECT_GT(b.max_watched, 5.0);  // N m: the stop is engaged (not vacuous)
 }
