@@ -9,7 +9,9 @@
 // cases/nbdl-frontal-15g/README.md), never typed in.
 // And the issue's head-rotation criterion: the 15 g peak inside the runs'
 // range (met); the 12 g peak below the runs' range (NOT met: the ...Conflict
-// test asserts our number so the README's cannot go stale).
+// test asserts our number so the README's cannot go stale). The same on
+// variant calibrated_stop (a chin-chest / end-of-range stop added and
+// refitted on 15 g): lag and 15 g met, 12 g still below the runs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -41,18 +43,19 @@ struct LagRun {
     CsvTable mean;
     std::vector<CsvTable> runs;
 };
-const LagRun& lagRun(const std::string& caseId) {
+const LagRun& lagRun(const std::string& caseId, const std::string& variant = "calibrated_lag") {
     static std::map<std::string, LagRun> cache;
-    auto it = cache.find(caseId);
+    const std::string key = caseId + "|" + variant;
+    auto it = cache.find(key);
     if (it != cache.end()) return it->second;
     const CaseSpec cs = loadCase(kSrc + "/cases/" + caseId);
-    const auto r = runCases({{cs, {"calibrated_lag"}}}, 1).front();
-    EXPECT_TRUE(r.variants.front().ok) << caseId;
-    return cache[caseId] = LagRun{r.variants.front().series, r.reference, r.runs};
+    const auto r = runCases({{cs, {variant}}}, 1).front();
+    EXPECT_TRUE(r.variants.front().ok) << caseId << " " << variant;
+    return cache[key] = LagRun{r.variants.front().series, r.reference, r.runs};
 }
 
-Peak modelPeak(const std::string& caseId, const std::string& ch) {
-    const auto& s = lagRun(caseId).model;
+Peak modelPeak(const std::string& caseId, const std::string& ch, const std::string& variant = "calibrated_lag") {
+    const auto& s = lagRun(caseId, variant).model;
     return peakOf(s.t, s.get(ch).values);
 }
 Peak meanPeak(const std::string& caseId, const std::string& ch) {
@@ -63,8 +66,9 @@ Peak meanPeak(const std::string& caseId, const std::string& ch) {
 // The issue's figures: a peak of at least 20 deg, within 15 ms of the
 // volunteers' mean peak time (15 g: 37.0 deg at 105.0 ms; 12 g: 31.7 deg at
 // 110.0 ms). Ours: 26.6 deg at 105.5 ms and 23.7 deg at 110.5 ms.
-void expectLagReproduced(const std::string& caseId) {
-    const Peak model = modelPeak(caseId, "head_lag"), vol = meanPeak(caseId, "head_lag");
+void expectLagReproduced(const std::string& caseId, const std::string& variant = "calibrated_lag") {
+    SCOPED_TRACE(variant);
+    const Peak model = modelPeak(caseId, "head_lag", variant), vol = meanPeak(caseId, "head_lag");
     EXPECT_GE(model.value, 20 * kDeg) << caseId << ": head lag peak " << model.value / kDeg << " deg";
     EXPECT_NEAR(model.time, vol.time, 15 * kMs) << caseId << ": model peak at " << model.time / kMs
                                                 << " ms, volunteers' mean at " << vol.time / kMs << " ms";
@@ -104,6 +108,52 @@ TEST(NbdlHeadLag, HeadRotationPeakBelowTheRunsAt12gConflict) {
     ASSERT_EQ(lagRun("nbdl-frontal-12g").runs.size(), 10u);
     const double p = modelPeak("nbdl-frontal-12g", "head_rot_y").value;
     EXPECT_LT(p, runPeakRange("nbdl-frontal-12g").first - 5 * kDeg) << p / kDeg << " deg";
+}
+
+// Issue 14, the rotation that saturates with severity (README "The head
+// rotation range limit"): variant calibrated_stop, calibrated_lag's model
+// plus a unilateral stop on the head's flexion relative to T1 (chin-chest
+// contact / end of the flexion range, law rotational_stop), all eight
+// parameters fitted on the 15 g runs LX1635-37 only
+// (params/nbdl-frontal-stop.toml). The lag criterion still holds at both
+// severities (ours: 27.0 deg at 105.0 ms, 23.7 deg at 110.0 ms).
+TEST(NbdlHeadRotationStop, LagReproducedAt15g) { expectLagReproduced("nbdl-frontal-15g", "calibrated_stop"); }
+TEST(NbdlHeadRotationStop, LagReproducedAt12gNeverFitted) { expectLagReproduced("nbdl-frontal-12g", "calibrated_stop"); }
+
+// 15 g: the head rotation peak (84.2 deg) inside the runs' peaks (80.8-93.5
+// deg), and the stop carries it: it closes after the lag peak (at 156.5 ms
+// against 105 ms; the lag is not the stop's doing) and pushes back with
+// more than 5 N m (20.8 N m at 168 ms; the head weight's moment about the
+// condyles at rest is 1.08 N m: a real contact, not a graze).
+TEST(NbdlHeadRotationStop, PeakInsideTheRunsAt15gAndTheStopCarriesIt) {
+    const std::string c = "nbdl-frontal-15g";
+    const auto [lo, hi] = runPeakRange(c);
+    const double p = modelPeak(c, "head_rot_y", "calibrated_stop").value;
+    EXPECT_GT(p, lo) << p / kDeg << " deg";
+    EXPECT_LT(p, hi) << p / kDeg << " deg";
+    const Series& s = lagRun(c, "calibrated_stop").model;
+    const auto& m = s.get("chin_chest_moment").values;
+    double closing = INFINITY;
+    for (size_t k = 0; k < s.t.size(); ++k)
+        if (m[k] > 1e-3 && s.t[k] < closing) closing = s.t[k];  // 1 mN m: above the output's round-off
+    EXPECT_GT(closing, modelPeak(c, "head_lag", "calibrated_stop").time + 30 * kMs) << closing / kMs << " ms";
+    EXPECT_GT(peakOf(s.t, m).value, 5.0);
+}
+
+// CONFLICT with the issue's criterion, documented: at 12 g the 15 g-fitted
+// stop never closes (the head stays 13 deg short of it), so the range limit
+// cannot lift the 12 g peak, which stays BELOW the ten runs' (66.9 deg
+// against 71.6-98.2 deg). The gap asserted is 2 deg (measured 4.7): more
+// than the peak moves with the integrator's accuracy (< 0.1 deg) and a
+// fraction of the fitted stop angle's standard error (3.8 deg), so the test
+// fails if the model reaches the runs or comes within 2 deg of them.
+TEST(NbdlHeadRotationStop, PeakBelowTheRunsAt12gConflict) {
+    const std::string c = "nbdl-frontal-12g";
+    ASSERT_EQ(lagRun(c, "calibrated_stop").runs.size(), 10u);
+    const double p = modelPeak(c, "head_rot_y", "calibrated_stop").value;
+    EXPECT_LT(p, runPeakRange(c).first - 2 * kDeg) << p / kDeg << " deg";
+    const Series& s = lagRun(c, "calibrated_stop").model;
+    EXPECT_LT(peakOf(s.t, s.get("chin_chest_moment").values).value, 1e-3);  // N m: open over 0-200 ms
 }
 
 }  // namespace
