@@ -54,6 +54,10 @@ protected:
         modelPath_ = (root_ / "models" / "biosid-hnp.toml").string();
     }
     void TearDown() override { fs::remove_all(root_); }
+    // The copy's case.toml as the source's again (several edits in one test).
+    void restoreCase() {
+        fs::copy_file(kSource / "cases" / "biosid-lateral-hnp" / "case.toml", casePath_, fs::copy_options::overwrite_existing);
+    }
 
     // Replaces the unique occurrence of `from` in `file` by `to`; returns the
     // line on which the replacement starts (1-based).
@@ -187,6 +191,35 @@ TEST_F(CaseErrors, VariantAddedLawThatRepeatsAJointsLaw) {
                      3;
     const auto m = loadError();
     EXPECT_HAS(m, at(casePath_, line) + "variant.sim1.add_law[0].kl1: 'HN.kl1' is already set by another law on joint HN");
+}
+
+// A relative_rotation law (rotational_stop) between two bodies: its name may
+// be neither a joint's nor a body's (its parameters are filed under it), its
+// bodies must exist and differ, and it takes no joint. `keys` are the lines
+// after type; the error is expected on line `offset` of the added table.
+std::string stopLaw(const std::string& keys) {
+    const std::string o = "kind = \"assumed\", source = \"test\"";
+    return "[[variant.sim1.add_law]]\ntype = \"rotational_stop\"\n" + keys + "stop_angle = { value = 30, unit = \"deg\", " + o +
+           " }\nstop_k = { value = 100, unit = \"N m/rad\", " + o + " }\n\n[variant.sim2]";
+}
+struct StopError {
+    const char *name, *keys;
+    int offset;
+    const char* message;
+};
+const StopError kStopErrors[] = {
+    {"NamedLikeAJoint", "name = \"HN\"\nbody = \"head\"\nrelative_to = \"neck\"\n", 2, "name: 'HN' is a joint or body name; expected the contact's own name"},
+    {"OnAnUnknownBody", "name = \"stop\"\nbody = \"skull\"\nrelative_to = \"neck\"\n", 3, "body: 'skull' names no body"},
+    {"RelativeToItself", "name = \"stop\"\nbody = \"head\"\nrelative_to = \"head\"\n", 4, "relative_to: 'head' is the body itself; expected another body"},
+    {"WithAJoint", "name = \"stop\"\njoint = \"HN\"\nbody = \"head\"\nrelative_to = \"neck\"\n", 3, "joint: unknown key"},
+};
+TEST_F(CaseErrors, VariantAddedStopErrors) {
+    for (const StopError& e : kStopErrors) {
+        SCOPED_TRACE(e.name);
+        restoreCase();
+        const int line = edit(casePath_, "[variant.sim2]", stopLaw(e.keys)) + e.offset;
+        EXPECT_HAS(loadError(), at(casePath_, line) + "variant.sim1.add_law[0]." + e.message);
+    }
 }
 
 TEST_F(CaseErrors, UnknownChannelQuantity) {
