@@ -843,6 +843,12 @@ CaseSpec loadCase(const std::string& case_dir) {
     for (const TomlTable& ct : top.arrayOfTables("channel", true)) {
         ChannelSpec ch = readChannel(ct);
         if (!chNames.insert(ch.name).second) ct.fail("name", "'" + ch.name + "' is used twice");
+        // Zeroing subtracts the load at a settled start; a held body has none
+        // (its run starts from the nominal posture) and its hold has no rest value.
+        if (!cs.input.held_body.empty() && ch.measure == "zeroed" && ch.cut.size() > 6 &&
+            ch.cut.compare(ch.cut.size() - 6, 6, "_spine") == 0)
+            ct.fail("measure", "zeroed with [input.held] body '" + cs.input.held_body +
+                                   "': the hold has no rest value to zero out; expected total");
         cs.channels.push_back(ch);
     }
     for (const auto& name : cs.series_peaks)

@@ -5,17 +5,20 @@
 //    leave the case turning the neck about a stale axis;
 //  - the input: the drive's rotation against the DIGITISED measured
 //    rotation (an input check, not a model result: the case does not score
-//    it), and the head held where it started;
+//    it);
 //  - the spine-only cut with the head held: Newton-Euler on everything
 //    above T1, less the halo's hold on the head and the muscles' pull, must
 //    be the C7-T1 element's force (an independent path: the element law
 //    from its own deformation). Without taking the halo out the two differ
-//    by the hold, hundreds of newtons here.
+//    by the hold, hundreds of newtons here. The head stays where the halo
+//    holds it.
 // Project headers first: glibc <signal.h> defines the macro si_value.
 #include "io/csv.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
 #include "pipeline/run_case.h"
+
+#include "common/case_copy.h"
 
 #include <gtest/gtest.h>
 
@@ -23,6 +26,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -68,7 +74,7 @@ TEST(KangTwist, TurnAxisIsTheRestNeckLine) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(axis.at(static_cast<size_t>(k)), line[k], 1e-4) << k;
 }
 
-TEST(KangTwist, DriveReproducesTheDigitisedRotationAndHoldsTheHead) {
+TEST(KangTwist, DriveReproducesTheDigitisedRotation) {
     const CaseSpec cs = loadCase(kCase);
     const VariantResult vr = runVariant(cs, nullptr, "passive", {}, nullptr);
     ASSERT_TRUE(vr.ok) << vr.failure;
@@ -126,7 +132,7 @@ TEST(KangTwist, SpineCutLeavesTheHaloOut) {
     std::printf("at 60 ms: spine cut |F| %.6f N, C7-T1 element |F| %.6f N, halo and muscles %.1f N\n", spine.norm(),
                 element.norm(), (all - spine).norm());
     EXPECT_GT(element.norm(), 10.0);  // N: the twist loads the element
-    // 1e-5 N on ~400 N: exact at one state up to the constraint's
+    // 1e-5 N on ~250 N: exact at one state up to the constraint's
     // projection tolerance.
     EXPECT_NEAR(spine.norm(), element.norm(), 1e-5);
     EXPECT_GT((all - spine).norm(), 10.0);  // N: the halo carries load (the check is not vacuous)
@@ -134,6 +140,34 @@ TEST(KangTwist, SpineCutLeavesTheHaloOut) {
     cell.measure = "zeroed";
     cell.cut = "above_body_spine";
     EXPECT_THROW(model.calcChannel(s, cell), std::invalid_argument);
+}
+
+// The same refusal at load, naming the file, the channel and the field: a
+// copy of the case (with the model and parameter files it points to) whose
+// torsion channel asks to be zeroed.
+TEST(KangTwist, ZeroedSpineCutWithAHeldHeadIsRefusedAtLoad) {
+    const testing::CaseCopy copy("kang2018-twist", "twist_zeroed");
+    const std::filesystem::path toml = copy.dir() / "case.toml";
+    std::string text;
+    {
+        std::ifstream in(toml);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        text = ss.str();
+    }
+    const std::string from = "component = \"z\"\nmeasure = \"total\"\ncut = \"above_body_spine\"";
+    const size_t pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos);
+    text.replace(pos, from.size(), "component = \"z\"\nmeasure = \"zeroed\"\ncut = \"above_body_spine\"");
+    std::ofstream(toml) << text;
+    std::string message;
+    try {
+        loadCase(copy.dir().string());
+    } catch (const std::exception& e) {
+        message = e.what();
+    }
+    EXPECT_NE(message.find(toml.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("channel[0].measure: zeroed with [input.held] body 'head'"), std::string::npos) << message;
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <iterator>
 #include <sstream>
 
-#include <unistd.h>
+#include "common/case_copy.h"
 
 namespace neckval {
 namespace {
@@ -105,14 +105,7 @@ TEST(EffectsLiving, SegmentEndStiffeningActsOnTheCasesBendingAxisAtEveryLevel) {
 // effect's code builds: the same laws on the same coordinates and the same
 // parameter values (to 1e-9 relative: the decimal values of the TOML text).
 TEST(EffectsLiving, SegmentEndStiffeningWrittenAsVariantLawsIsTheSameModel) {
-    namespace fs = std::filesystem;
-    const fs::path src = fs::path(NECKVAL_SOURCE_DIR);
-    const fs::path root = fs::temp_directory_path() / ("neckval_add_law_" + std::to_string(::getpid()));
-    fs::remove_all(root);
-    fs::create_directories(root / "cases");
-    fs::copy(src / "cases" / "kang2018-side", root / "cases" / "kang2018-side", fs::copy_options::recursive);
-    fs::copy(src / "models", root / "models", fs::copy_options::recursive);
-    fs::copy(src / "params", root / "params", fs::copy_options::recursive);
+    const testing::CaseCopy copy("kang2018-side", "add_law");
     const std::vector<std::pair<std::string, double>> levels = {{"C7T1", 1.98}, {"C6C7", 1.84}, {"C5C6", 1.51}, {"C4C5", 1.27}, {"C3C4", 1.38}, {"C2C3", 1.0}, {"C1C2", 2.31}, {"C0C1", 3.11}};
     std::ostringstream v;
     v << "\n[variant.stiff_as_data]\ndescription = \"test\"\n[variant.stiff_as_data.set]\n";
@@ -124,14 +117,13 @@ TEST(EffectsLiving, SegmentEndStiffeningWrittenAsVariantLawsIsTheSameModel) {
           << "nz_k_end = { value = " << 1e4 * a << ", unit = \"N m/rad^2\", " << o << " }\nnz_c = { value = 0, unit = \"N m s/rad\", " << o << " }\n";
     // The variant goes before the case's first [[xy_plot]] (a TOML array of
     // tables after it would belong to the last table opened).
-    const fs::path file = root / "cases" / "kang2018-side" / "case.toml";
+    const std::filesystem::path file = copy.dir() / "case.toml";
     std::ifstream in(file);
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     in.close();
     text.insert(text.find("\n[[xy_plot]]"), v.str());
     std::ofstream(file) << text;
-    const CaseSpec cs = loadCase((root / "cases" / "kang2018-side").string());
-    fs::remove_all(root);
+    const CaseSpec cs = loadCase(copy.dir().string());
 
     ModelSpec byEffect = cs.modelFor("passive");
     applySegmentStiffening(byEffect, "x", {0.5, 5.0, 1e4}, "test");
