@@ -60,6 +60,11 @@ void addCalibrateVerb(CLI::App& app) {
     cmd->add_option("--start", *start,
                     "start the fit from this parameter-set file's values (free parameters of the same name; "
                     "the others at their nominal values)");
+    auto only = std::make_shared<std::vector<std::string>>();
+    cmd->add_option("--free", *only,
+                    "fit only these free parameters (names of the case's [[diagnosis.free]] or the variant's own); "
+                    "the others keep their nominal values")
+        ->delimiter(',');
     cmd->add_flag("--quick", *quick, "fewer evaluations (tests): 4 CMA-ES iterations, 25 BOBYQA evaluations");
     cmd->add_option("--cma-iterations", *cma, "CMA-ES iterations (global stage)")->check(CLI::Range(0, 1000));
     cmd->add_option("--polish-evals", *polish, "BOBYQA evaluations (local polish)")->check(CLI::Range(1, 100000));
@@ -91,6 +96,11 @@ void addCalibrateVerb(CLI::App& app) {
         if (*quick) o.command += " --quick";
         o.jobs = *jobs;
         o.start_file = *start;
+        o.only_free = *only;
+        if (!only->empty()) {
+            o.command += " --free ";
+            for (size_t i = 0; i < only->size(); ++i) o.command += (i ? "," : "") + (*only)[i];
+        }
         if (!start->empty()) o.command += " --start " + *start;
         const auto t0 = std::chrono::steady_clock::now();
         o.progress = [t0](const std::string& s) {

@@ -215,6 +215,23 @@ bool sameFree(const std::vector<FreeParamSpec>& a, const std::vector<FreeParamSp
     return true;
 }
 
+// The declared free parameters named in `only` (all of them if it is
+// empty), in declaration order; an unknown name is refused with the list.
+std::vector<FreeParamSpec> selectFree(const std::vector<FreeParamSpec>& declared, const std::vector<std::string>& only,
+                                      const std::string& path) {
+    if (only.empty()) return declared;
+    std::string names;
+    for (const auto& f : declared) names += (names.empty() ? "" : ", ") + f.name;
+    for (const auto& n : only)
+        if (std::none_of(declared.begin(), declared.end(), [&](const FreeParamSpec& f) { return f.name == n; }))
+            throw std::invalid_argument("calibrate: --free '" + n + "' is not a free parameter of " + path +
+                                        " (its [[diagnosis.free]] and the variant's own); expected one of: " + names);
+    std::vector<FreeParamSpec> out;
+    for (const auto& f : declared)
+        if (std::find(only.begin(), only.end(), f.name) != only.end()) out.push_back(f);
+    return out;
+}
+
 // Lag-1 autocorrelation of a residual block, in [0, 0.98].
 double calcLag1(const std::vector<double>& r) {
     const double m = std::accumulate(r.begin(), r.end(), 0.0) / static_cast<double>(r.size());
@@ -264,13 +281,14 @@ ParamSet calibrateCases(const std::vector<CalibrationCase>& cases, const Calibra
     if (!unused.empty())
         throw std::invalid_argument("calibrate: --runs '" + unused.front() + "' is a run of none of the cases; expected the name of a file in a case's reference runs");
     const Prepared& p0 = *prep.front();
-    const std::vector<FreeParamSpec> freeParams = findFreeParams(p0.cs, p0.nominal);
-    if (freeParams.empty()) throw std::invalid_argument("calibrate: " + p0.cs.path + " declares no free parameter");
+    const std::vector<FreeParamSpec> declared = findFreeParams(p0.cs, p0.nominal);
+    if (declared.empty()) throw std::invalid_argument("calibrate: " + p0.cs.path + " declares no free parameter");
+    const std::vector<FreeParamSpec> freeParams = selectFree(declared, o.only_free, p0.cs.path);
     for (const auto& p : prep) {
         if (p->nominal.id != p0.nominal.id)
             throw std::invalid_argument("calibrate: " + p->cs.path + " uses model '" + p->nominal.id + "', " + p0.cs.path +
                                         " '" + p0.nominal.id + "'; expected one model for a parameter set");
-        if (!sameFree(findFreeParams(p->cs, p->nominal), freeParams))
+        if (!sameFree(findFreeParams(p->cs, p->nominal), declared))
             throw std::invalid_argument("calibrate: " + p->cs.path + "'s free parameters differ from " + p0.cs.path +
                                         "'s; expected the same [[diagnosis.free]] in every case");
     }

@@ -73,6 +73,9 @@ struct CalibrationOptions {
     // checked against the first case's model as `--params` checks it; the
     // others start at their nominal values). "" : every one at its nominal.
     std::string start_file;
+    // Fit only these free parameters (`--free`), by name; the others keep
+    // their nominal values and are left out of the set. Empty: every one.
+    std::vector<std::string> only_free;
     std::function<void(const std::string&)> progress;
 };
 

@@ -277,5 +277,34 @@ TEST(Calibrate, ChannelsOptionFitsOnTheNamedChannelsOnly_SelfCheck) {
     fs::remove_all(root);
 }
 
+// --free: only the named free parameters are fitted; the others keep their
+// nominal values and are not in the set. Truth: stiffness x 1.25, damping
+// at its nominal value (SELF-CHECK, as above); fitting the stiffness scale
+// alone recovers it, and an unknown name is refused with the list.
+TEST(Calibrate, FreeOptionFitsTheNamedParametersOnly_SelfCheck) {
+    const fs::path root = scratch("only_free");
+    const fs::path caseDir = copyBiosid(root, "biosid");
+    writeTruth(caseDir, "reference/sim2_standin.csv", 1.25, 1.0);
+    CalibrationOptions o = makeTestOptions("only_free");
+    o.only_free = {"stiffness_scale"};
+    const ParamSet ps = calibrateCases({{caseDir.string(), "sim2", {}, {}}}, o);
+    ASSERT_EQ(ps.free.size(), 1u);
+    EXPECT_EQ(ps.free[0].name, "stiffness_scale");
+    EXPECT_NEAR(ps.free[0].value, 1.25, 0.001 * 1.25);  // the first test's tolerance and reason
+    // The damping kept its nominal value: with it the truth is matched, so
+    // the objective falls as far as in the two-parameter fit.
+    EXPECT_LT(ps.objective_after, 1e-3 * ps.objective_before);
+    o.only_free = {"stiffness_scale", "damping"};
+    try {
+        calibrateCases({{caseDir.string(), "sim2", {}, {}}}, o);
+        ADD_FAILURE() << "an unknown free parameter accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("--free 'damping' is not a free parameter of"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("expected one of: stiffness_scale, damping_scale"), std::string::npos)
+            << e.what();
+    }
+    fs::remove_all(root);
+}
+
 }  // namespace
 }  // namespace neckval
