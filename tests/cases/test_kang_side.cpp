@@ -8,7 +8,10 @@
 //  - the data's base force Fy against momentum: the mean's impulse over the
 //    digitised span is far below what any specimen mass moving with the
 //    stated sled pulse needs (the README's finding; read here from the
-//    committed reference and input files, not from the converter).
+//    committed reference and input files, not from the converter);
+//  - where the load cell sits fore and aft: the oblique data's Mz / Fy early
+//    in the pulse is the horizontal lever of what the cell accelerates, and
+//    the model's about `kang_load_cell` must match it.
 // Project headers first: glibc <signal.h> defines the macro si_value.
 #include "io/csv.h"
 #include "io/spec_io.h"
@@ -17,6 +20,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -72,6 +76,41 @@ TEST(KangSide, MeasuredLateralForceCarriesLittleOfTheSpecimensMomentum) {
     // The first lobe alone (0-50 ms) is 8.4 N s: the cell does push the
     // specimen along the sled, then pulls most of it back (-250 N at 80 ms).
     EXPECT_GT(trapz(ref.time(), ref.column("base_force_y").values, 0.050), 5.0);
+}
+
+// Over 10-30 ms of the oblique test the head has not moved (|ay| under
+// 1.3 g), so Mz / Fy at the cell is the horizontal lever of the neck's mass
+// about the cell's vertical: data 18.0-25.5 mm. The passive model about
+// kang_load_cell (under T1's origin) gives 18.7-29.7 mm; about the point 33
+// mm behind T1, where the stated head cg offset had put the cell, 51.8-62.7
+// mm. Tolerance 6 mm on the mean difference: about twice what a digitising
+// error of 0.1 N m on Mz (0.6-5 N m here) makes of the lever at 10 ms.
+TEST(KangOblique, LoadCellSitsWhereTheDatasMzOverFyPutsIt) {
+    const std::string dir = std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-oblique";
+    const CsvTable ref = readCsv(dir + "/reference/mean.csv");
+    const CaseSpec cs = loadCase(dir);
+    const VariantResult vr = runVariant(cs, nullptr, "passive", {}, nullptr);
+    ASSERT_TRUE(vr.ok) << vr.failure;
+    auto at = [](const std::vector<double>& t, const std::vector<double>& y, double when) {
+        size_t k = 0;
+        while (k + 1 < t.size() && std::abs(t[k + 1] - when) < std::abs(t[k] - when)) ++k;
+        return y[k];
+    };
+    const auto& mz = ref.column("base_moment_z").values;
+    const auto& fy = ref.column("base_force_y").values;
+    const auto& t_sim = vr.series.t;
+    const auto& mz_sim = vr.series.get("base_moment_z").values;
+    const auto& fy_sim = vr.series.get("base_force_y").values;
+    double sum = 0;
+    int n = 0;
+    for (double when = 0.010; when < 0.0301; when += 0.005, ++n) {
+        const double lever_data = at(ref.time(), mz, when) / at(ref.time(), fy, when);  // m
+        const double lever_model = at(t_sim, mz_sim, when) / at(t_sim, fy_sim, when);
+        std::printf("t %.0f ms: Mz/Fy data %.1f mm, model %.1f mm\n", when * 1e3, lever_data * 1e3, lever_model * 1e3);
+        EXPECT_GT(lever_data, 0.010);  // the data's sign convention: Mz and Fy rise together
+        sum += std::abs(lever_model - lever_data);
+    }
+    EXPECT_LT(sum / n, 0.006) << "mean |model - data| lever " << sum / n * 1e3 << " mm";
 }
 
 // The case page's parameter-set line gives a value-mode parameter in the
