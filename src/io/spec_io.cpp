@@ -849,6 +849,23 @@ CaseSpec loadCase(const std::string& case_dir) {
             ch.cut.compare(ch.cut.size() - 6, 6, "_spine") == 0)
             ct.fail("measure", "zeroed with [input.held] body '" + cs.input.held_body +
                                    "': the hold has no rest value to zero out; expected total");
+        // A whole-interface cut (Newton-Euler of the section) would count the
+        // hold's reaction as load through the cut when the held body is in
+        // the section: above_body X holds X's descendants, below_body X
+        // X and its descendants. Only the spine-only cuts take the hold out.
+        if (!cs.input.held_body.empty() && (ch.cut == "above_body" || ch.cut == "below_body")) {
+            bool inSection = false;
+            for (const BodySpec* b = &cs.model.body(cs.input.held_body); b && !inSection;) {
+                inSection = b->name == ch.body && (ch.cut == "below_body" || b->name != cs.input.held_body);
+                b = b->parent == "ground" ? nullptr : &cs.model.body(b->parent);
+            }
+            if (inSection)
+                ct.fail("cut", "'" + ch.cut + "' of body '" + ch.body + "' holds the [input.held] body '" +
+                                   cs.input.held_body +
+                                   "': the hold's reaction would be read as load through the "
+                                   "cut; expected " +
+                                   ch.cut + "_spine");
+        }
         cs.channels.push_back(ch);
     }
     for (const auto& name : cs.series_peaks)

@@ -147,19 +147,13 @@ TEST(KangTwist, SpineCutLeavesTheHaloOut) {
 // torsion channel asks to be zeroed.
 TEST(KangTwist, ZeroedSpineCutWithAHeldHeadIsRefusedAtLoad) {
     const testing::CaseCopy copy("kang2018-twist", "twist_zeroed");
-    const std::filesystem::path toml = copy.dir() / "case.toml";
-    std::string text;
-    {
-        std::ifstream in(toml);
-        std::stringstream ss;
-        ss << in.rdbuf();
-        text = ss.str();
-    }
+    const std::filesystem::path toml = copy.toml();
+    std::string text = copy.readToml();
     const std::string from = "component = \"z\"\nmeasure = \"total\"\ncut = \"above_body_spine\"";
     const size_t pos = text.find(from);
     ASSERT_NE(pos, std::string::npos);
     text.replace(pos, from.size(), "component = \"z\"\nmeasure = \"zeroed\"\ncut = \"above_body_spine\"");
-    std::ofstream(toml) << text;
+    copy.writeToml(text);
     std::string message;
     try {
         loadCase(copy.dir().string());
@@ -168,6 +162,42 @@ TEST(KangTwist, ZeroedSpineCutWithAHeldHeadIsRefusedAtLoad) {
     }
     EXPECT_NE(message.find(toml.string()), std::string::npos) << message;
     EXPECT_NE(message.find("channel[0].measure: zeroed with [input.held] body 'head'"), std::string::npos) << message;
+}
+
+// A whole-interface cut whose section holds the held head would read the
+// halo's reaction as load through the cut: refused at load, naming the
+// spine-only cut to use. above_body T1 holds the head (T1's descendant);
+// above_body head does not (the cut body itself is outside an above cut),
+// so that one loads.
+TEST(KangTwist, WholeInterfaceCutHoldingTheHeldHeadIsRefusedAtLoad) {
+    const testing::CaseCopy copy("kang2018-twist", "twist_whole_cut");
+    const std::filesystem::path toml = copy.toml();
+    std::string text = copy.readToml();
+    const std::string from = "cut = \"above_body_spine\"";
+    const size_t pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos);
+    auto load = [&](const std::string& cut_text) {
+        std::string t = text;
+        t.replace(t.find(from), from.size(), cut_text);
+        copy.writeToml(t);
+        try {
+            loadCase(copy.dir().string());
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::string message = load("cut = \"above_body\"");
+    EXPECT_NE(message.find(toml.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("channel[0].cut: 'above_body' of body 'T1' holds the [input.held] body 'head'"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("expected above_body_spine"), std::string::npos) << message;
+    // The same cut on the held body itself leaves it outside the section.
+    const std::string on_head = text.substr(0, text.rfind("body = \"T1\"", pos)) + "body = \"head\"" +
+                                text.substr(text.rfind("body = \"T1\"", pos) + 11);
+    text = on_head;
+    EXPECT_EQ(load("cut = \"above_body\""), "");
 }
 
 }  // namespace

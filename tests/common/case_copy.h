@@ -3,6 +3,8 @@
 // case and load it: the copy's relative paths resolve as the source's do.
 #pragma once
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -30,6 +32,15 @@ public:
     CaseCopy(const CaseCopy&) = delete;
     CaseCopy& operator=(const CaseCopy&) = delete;
     const std::filesystem::path& dir() const { return dir_; }
+    std::filesystem::path toml() const { return dir_ / "case.toml"; }
+    // The copy's case.toml, to edit and write back.
+    std::string readToml() const {
+        std::ifstream in(toml());
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }
+    void writeToml(const std::string& text) const { std::ofstream(toml()) << text; }
 
 private:
     std::filesystem::path root_, dir_;
