@@ -316,6 +316,7 @@ ParamSet calibrateCases(const std::vector<CalibrationCase>& cases, const Calibra
     fo.global = true;
     fo.cma_iterations = o.cma_iterations;
     fo.polish_evals = o.polish_evals;
+    fo.progress = o.progress;
     fo.starts = {joint.toUnit(x0)};
     FitResult r = fit(joint, fo);
     if (!r.best.ok) throw std::runtime_error("calibrate: no trial integrated: " + r.best.failure);

@@ -186,9 +186,25 @@ Evaluation FitProblem::evaluate(const std::vector<double>& x) const {
 
 namespace {
 
+// Counts the search's simulations and reports every o.progress_every.
+struct SearchProgress {
+    const FitOptions* o = nullptr;
+    const char* stage = "";
+    int count = 0;
+    double best = HUGE_VAL;
+    void note(double f) {
+        ++count;
+        best = std::min(best, f);
+        if (o && o->progress && o->progress_every > 0 && count % o->progress_every == 0) {
+            o->progress(fmt::format("{}: {} simulations, best objective {:.5g}", stage, count, best));
+        }
+    }
+};
+
 class CmaSystem : public SimTK::OptimizerSystem {
 public:
-    CmaSystem(const FitObjective& p, int n) : SimTK::OptimizerSystem(n), p_(p) {
+    CmaSystem(const FitObjective& p, int n, SearchProgress& progress)
+        : SimTK::OptimizerSystem(n), p_(p), progress_(progress) {
         SimTK::Vector lo(n, 0.0), hi(n, 1.0);
         setParameterLimits(lo, hi);
     }
@@ -196,15 +212,18 @@ public:
         std::vector<double> uu(u.size());
         for (int i = 0; i < u.size(); ++i) uu[i] = u[i];
         f = p_.evaluate(p_.fromUnit(uu)).objective;
+        progress_.note(f);
         return 0;
     }
 
 private:
     const FitObjective& p_;
+    SearchProgress& progress_;
 };
 
 struct NloptData {
     const FitObjective* p = nullptr;
+    SearchProgress* progress = nullptr;
     double best = 1e300;
     std::vector<double> bestU;
 };
@@ -212,6 +231,7 @@ struct NloptData {
 double nloptObjective(const std::vector<double>& u, std::vector<double>&, void* data) {
     auto* d = static_cast<NloptData*>(data);
     const double f = d->p->evaluate(d->p->fromUnit(u)).objective;
+    if (d->progress) d->progress->note(f);
     if (f < d->best) {
         d->best = f;
         d->bestU = u;
@@ -247,18 +267,23 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     }
     std::vector<std::vector<double>> starts = o.starts;
     if (starts.empty()) starts.push_back(std::vector<double>(n, 0.5));
+    SearchProgress progress;
+    progress.o = &o;
     if (o.global && n == 1) {
         // Simbody's CMA-ES needs two parameters or more: one is scanned on a
         // grid of 21 points over its bounds, the best starting the polish.
         double fBest = HUGE_VAL, uBest = starts.front()[0];
+        progress.stage = "grid";
         for (int k = 0; k <= 20; ++k) {
             const double uk = k / 20.0;
             const double f = p.evaluate(p.fromUnit({uk})).objective;
+            progress.note(f);
             if (f < fBest) fBest = f, uBest = uk;
         }
         starts.insert(starts.begin(), std::vector<double>{uBest});
     } else if (o.global) {
-        CmaSystem sys(p, static_cast<int>(n));
+        progress.stage = "CMA-ES";
+        CmaSystem sys(p, static_cast<int>(n), progress);
         SimTK::Optimizer opt(sys, SimTK::CMAES);
         opt.setMaxIterations(o.cma_iterations);
         opt.setConvergenceTolerance(1e-6);
@@ -283,6 +308,8 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     }
     NloptData d;
     d.p = &p;
+    d.progress = &progress;
+    progress.stage = "BOBYQA";
     for (const auto& s : starts) {
         nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
         opt.set_lower_bounds(std::vector<double>(n, 0.0));

@@ -160,6 +160,10 @@ struct FitOptions {
     std::vector<std::vector<double>> starts;  // in unit coordinates; empty: centre
     double n_eff_ratio = 1;                   // N_eff / N for the standard errors
     double initial_step = 0.1;                // BOBYQA's first step, unit coordinates
+    // Called every `progress_every` simulations of the search with its stage,
+    // the count so far and the best objective (long fits show progress).
+    std::function<void(const std::string&)> progress;
+    int progress_every = 10;
 };
 FitResult fit(const FitObjective& p, const FitOptions& o);
 

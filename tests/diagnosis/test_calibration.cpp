@@ -11,6 +11,8 @@
 //   minimum and the set carries it, not that the model is right.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -287,8 +289,14 @@ TEST(Calibrate, FreeOptionFitsTheNamedParametersOnly_SelfCheck) {
     writeTruth(caseDir, "reference/sim2_standin.csv", 1.25, 1.0);
     CalibrationOptions o = makeTestOptions("only_free");
     o.only_free = {"stiffness_scale"};
+    std::vector<std::string> said;  // the search reports its progress (one free parameter: the grid, then BOBYQA)
+    o.progress = [&](const std::string& m) { said.push_back(m); };
     const ParamSet ps = calibrateCases({{caseDir.string(), "sim2", {}, {}}}, o);
     ASSERT_EQ(ps.free.size(), 1u);
+    EXPECT_NE(std::find(said.begin(), said.end(), "fitting 1 free parameter(s) on 1 case(s)"), said.end());
+    EXPECT_TRUE(std::any_of(said.begin(), said.end(),
+                            [](const std::string& m) { return m.rfind("grid: 10 simulations, best objective", 0) == 0; }));
+    EXPECT_TRUE(std::any_of(said.begin(), said.end(), [](const std::string& m) { return m.rfind("BOBYQA: ", 0) == 0; }));
     EXPECT_EQ(ps.free[0].name, "stiffness_scale");
     EXPECT_NEAR(ps.free[0].value, 1.25, 0.001 * 1.25);  // the first test's tolerance and reason
     // The damping kept its nominal value: with it the truth is matched, so
