@@ -283,6 +283,36 @@ std::vector<EffectInfo> makeCatalog() {
              out.model.params[b + ".rotation_pivot"] = pv;
          },
          ""});
+    put({"t1_motion", "the measured T1 z translation and rotation added to the x slide",
+         "the torso rose or sank and pitched during the test (measured on T1), which a base that only slides along x "
+         "does not (seed 002 applies the x slide only and names the T1 rotation it neglects); the case's "
+         "[[input.extra]] motions, applied whatever variants they name",
+         "[[input.extra]] base motions and a translational input",
+         {},  // a switch: the measured motions as they are, nothing fitted
+         [](const EffectContext& x) -> std::string {
+             if (x.cs.input.extra.empty()) return "the case declares no [[input.extra]] base motion";
+             if (x.cs.input.kind != "translational") return "needs a translational input (the slide then the extras)";
+             if (x.base.bodies.empty()) return "the model has no base";
+             const std::string b = x.base.bodies.front().name;
+             for (const char* p : {".translation2_accel", ".rotation_accel_y", ".rotation_accel_axis"})
+                 if (x.base.params.count(b + p)) return "the variant already drives the base beyond the x slide";
+             for (const auto& e : x.cs.input.extra)
+                 if (e.motion != "translation" && !findRestOriginInBase(x.base, e.pivot, nullptr))
+                     return "pivot " + e.pivot + " must be the base or a body welded to it";
+             return "";
+         },
+         nullptr,
+         [](const EffectContext& x, const std::vector<double>&, EffectedModel& out) {
+             // CaseSpec::applyInputExtras (model/spec.cpp) on every extra:
+             // the same tables, axis and pivot a variant naming them gets.
+             CaseSpec all = x.cs;
+             for (auto& e : all.input.extra) {
+                 e.variants.clear();
+                 e.origin.source = "effect t1_motion: " + e.origin.source;
+             }
+             all.applyInputExtras(out.model, "");
+         },
+         ""});
     put({"active_muscles", "the muscles contract: braced before the pulse, a reflex after a delay",
          "a volunteer's neck muscles are pre-activated and contract by reflex after the onset (issue 14; seed 002: "
          "'the muscle elements cannot adequately represent the tensed state of the muscles')",
@@ -308,6 +338,16 @@ std::vector<EffectInfo> makeCatalog() {
          [](const EffectContext& x) { return findSegmentStiffeningProblem(x.base, x.cs.diagnosis.bending_axis); }, nullptr,
          [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
              applySegmentStiffening(out.model, x.cs.diagnosis.bending_axis, v, "effect segment_end_stiffening");
+         },
+         ""});
+    put({"shear_compliance", "the intervertebral joints are more compliant in shear than modelled",
+         "the neck's motion segments slide anteriorly more easily than seed 002's K, whose shear row k11 is from "
+         "thoracic segments (seed 002; cervical segments are less stiff, Moroney et al. 1988): the neck line can "
+         "lead the head (the NBDL head lag)",
+         "6x6 elements", getShearComplianceParams(),
+         [](const EffectContext& x) { return findShearComplianceProblem(x.base); }, nullptr,
+         [](const EffectContext&, const std::vector<double>& v, EffectedModel& out) {
+             applyShearCompliance(out.model, v, "effect shear_compliance");
          },
          ""});
     return cat;

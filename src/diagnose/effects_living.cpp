@@ -116,4 +116,25 @@ void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::ve
     }
 }
 
+std::string findShearComplianceProblem(const ModelSpec& m) {
+    if (m.elements6.empty()) return "the model has no 6x6 elements";
+    for (const auto& j : m.elements6)
+        if (!m.params.count(j + ".k11_pos") || !m.params.count(j + ".k11_neg"))
+            return "the 6x6 element of " + j + " has no k11_pos / k11_neg";
+    return "";
+}
+
+std::vector<EffectParam> getShearComplianceParams() {
+    // 0.1: the positive-definite limit (0.086, header) rounded up; the
+    // variant active_shear's bound (cases/nbdl-frontal-15g/case.toml).
+    return {withRole({"factor", "1", "elements' anterior-posterior shear stiffness (k11_pos, k11_neg) / modelled", 0.1,
+                      1.0, true, 0.3, 1.0},
+                     EffectParamRole::size)};
+}
+
+void applyShearCompliance(ModelSpec& m, const std::vector<double>& v, const std::string& why) {
+    for (const auto& j : m.elements6)
+        for (const char* k : {".k11_pos", ".k11_neg"}) m.setParam(j + k, m.params.at(j + k).scalar() * v.at(0), {"derived", why});
+}
+
 }  // namespace neckval

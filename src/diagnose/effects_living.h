@@ -21,6 +21,19 @@
 //    segments; a cadaver's neck has no muscle tone to hide its neutral
 //    zone). Vanishes at factor 1, k_end 0. Limits: symmetric, elastic, one
 //    axis per case (an oblique load bends about both).
+//  shear_compliance: every 6x6 element keeps a fraction `factor` of its
+//    anterior-posterior shear stiffness (k11_pos for t_x >= 0, k11_neg for
+//    t_x < 0; the couplings k13, k15 and the damping d11 unchanged): seed
+//    002's k11 is "based on thoracic motion segments", and cervical segments
+//    are considerably less stiff than thoracic ones in every mode but
+//    compression (Moroney et al. 1988, J Biomech 21:769, abstract). The
+//    mechanism the NBDL 15 g head-lag study found decisive (README there,
+//    variant active_shear). Vanishes at factor 1. Lower bound 0.1: each
+//    element must stay positive definite; its sagittal block (t_x, t_z,
+//    phi_y with k13, k15, k35) loses that below k15^2-type limits, 0.086 on
+//    the t_x < 0, t_z >= 0, phi_y >= 0 branch of seed 002's K (by hand
+//    from the leading minors; tests/diagnosis/test_effects_living.cpp checks
+//    it on the built model at 0.1 and its loss at 0.05).
 #pragma once
 #include <string>
 #include <vector>
@@ -40,5 +53,9 @@ void applyUpperNonlinear(ModelSpec& m, const std::string& joint, const std::vect
 std::string findSegmentStiffeningProblem(const ModelSpec& m, const std::string& axis);
 std::vector<EffectParam> getSegmentStiffeningParams();
 void applySegmentStiffening(ModelSpec& m, const std::string& axis, const std::vector<double>& v, const std::string& why);
+
+std::string findShearComplianceProblem(const ModelSpec& m);
+std::vector<EffectParam> getShearComplianceParams();
+void applyShearCompliance(ModelSpec& m, const std::vector<double>& v, const std::string& why);
 
 }  // namespace neckval

@@ -16,6 +16,8 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <tuple>
+#include <vector>
 
 #include "common/case_copy.h"
 
@@ -154,6 +156,112 @@ TEST(EffectsLiving, ActiveMusclesSetsTheExcitation) {
     std::string why;
     findEffectParams("active_muscles", bio, bio.modelFor(bio.default_variant), &why);
     EXPECT_EQ(why, "the model has no muscles");
+}
+
+// shear_compliance on the NBDL model, read back from the built model: one
+// motion segment slid along its own x by +/-1 mm, nothing else. factor 0.3.
+// By hand (seed 002's K, models/dejager-10body.toml): the element's force
+// along x is A factor k11 t_x, k11_pos = 140e3 N/m for t_x >= 0, k11_neg =
+// 50e3 N/m for t_x < 0; the couplings are not shear stiffness and keep
+// their values: force z A k13 t_x (k13 = 8e3 N/m), moment y A k15 t_x (k15 =
+// -800 N/rad). C7-T1 (A 1.98) and C0-C1 (A 3.11): every level.
+TEST(EffectsLiving, ShearComplianceScalesTheShearStiffnessOfEveryElementOnly) {
+    const CaseSpec cs = frontal();
+    const ModelSpec base = cs.modelFor("baseline");
+    std::string why;
+    const auto p = findEffectParams("shear_compliance", cs, base, &why);
+    ASSERT_EQ(p.size(), 1u);
+    EXPECT_EQ(why, "");
+    const EffectedModel e = applyEffect("shear_compliance", {0.3}, cs, base);
+    SimbodyModel model(e.model, loadDrive(cs));
+    const SimTK::MultibodySystem& sys = model.getSystem();
+    const auto& matter = sys.getMatterSubsystem();
+    const std::vector<std::tuple<std::string, int, double>> levels = {{"C7T1", 3, 1.98}, {"C0C1", 10, 3.11}};
+    for (const auto& [joint, mbx, A] : levels)
+        for (const double tx : {1e-3, -1e-3}) {
+            SCOPED_TRACE(joint + " t_x " + std::to_string(tx));
+            SimTK::State s = sys.getDefaultState();
+            matter.getMobilizedBody(SimTK::MobilizedBodyIndex(mbx)).setOneQ(s, 5, tx);  // Bushing q5 = t_x
+            sys.realize(s, SimTK::Stage::Velocity);
+            const double k11 = tx > 0 ? 140e3 : 50e3;
+            // 1e-9 N (N m): products of exact numbers; the factor 0.3 shows
+            // as 70 % of the seed's force, 97 N at C7-T1, 305 N at C0-C1 (+1 mm).
+            EXPECT_NEAR(model.calcChannel(s, channel("element6_force", joint, "x")), A * 0.3 * k11 * tx, 1e-9);
+            EXPECT_NEAR(model.calcChannel(s, channel("element6_force", joint, "z")), A * 8e3 * tx, 1e-9);
+            EXPECT_NEAR(model.calcChannel(s, channel("element6_moment", joint, "y")), A * -800 * tx, 1e-9);
+        }
+    // The other rows untouched, the origin says why the shear changed.
+    for (const auto& j : base.elements6) {
+        EXPECT_EQ(e.model.params.at(j + ".k33_pos").scalar(), base.params.at(j + ".k33_pos").scalar()) << j;
+        EXPECT_EQ(e.model.params.at(j + ".d11").scalar(), base.params.at(j + ".d11").scalar()) << j;
+        EXPECT_EQ(e.model.params.at(j + ".k11_neg").origin.source, "effect shear_compliance") << j;
+    }
+    // Not on a model without 6x6 elements (BioSID's planar pendulum).
+    const CaseSpec bio = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/biosid-lateral-hnp");
+    findEffectParams("shear_compliance", bio, bio.modelFor(bio.default_variant), &why);
+    EXPECT_EQ(why, "the model has no 6x6 elements");
+}
+
+// Seed 002 Table 2's level factor A of the element on body index b (3 =
+// C7 .. 10 = head, models/dejager-10body.toml's order).
+double e6A(int b) {
+    static const double A[] = {1.98, 1.84, 1.51, 1.27, 1.38, 1.0, 2.31, 3.11};
+    return A[b - 3];
+}
+
+// Positive definite by Cholesky (a symmetric n x n block at (u0, u0)).
+bool isPositiveDefinite(const SimTK::Matrix& K, int u0, int n) {
+    std::vector<double> L(static_cast<size_t>(n * n), 0.0);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j <= i; ++j) {
+            double sum = K(u0 + i, u0 + j);
+            for (int k = 0; k < j; ++k) sum -= L[static_cast<size_t>(i * n + k)] * L[static_cast<size_t>(j * n + k)];
+            if (i == j) {
+                if (sum <= 0) return false;
+                L[static_cast<size_t>(i * n + i)] = std::sqrt(sum);
+            } else {
+                L[static_cast<size_t>(i * n + j)] = sum / L[static_cast<size_t>(j * n + j)];
+            }
+        }
+    return true;
+}
+
+// The effect's lower bound is a physical one: at it every element's
+// stiffness (the built model's tangent K, on the softest branch: t_x < 0,
+// t_z >= 0, phi_y >= 0) stays positive definite; at 0.05 the sagittal
+// block (k11_neg factor, k13, k15, k33_pos, k35, k55_pos) is not (by hand
+// from its leading minors: positive only above factor 0.086), and the
+// builder refuses the model (a neck that slides without resistance).
+TEST(EffectsLiving, ShearComplianceLowerBoundKeepsEveryElementPositiveDefinite) {
+    const CaseSpec cs = frontal();
+    const ModelSpec base = cs.modelFor("baseline");
+    const double lo = findEffectParams("shear_compliance", cs, base, nullptr).at(0).lo;
+    EXPECT_GE(lo, 0.086);
+    SimbodyModel model(applyEffect("shear_compliance", {lo}, cs, base).model, loadDrive(cs));
+    const SimTK::MultibodySystem& sys = model.getSystem();
+    const auto& matter = sys.getMatterSubsystem();
+    SimTK::State s = sys.getDefaultState();
+    for (int b = 3; b <= 10; ++b) {  // C7 .. head: the eight Bushings (q0 phi_y, q4 t_z, q5 t_x)
+        const auto& mb = matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b));
+        mb.setOneQ(s, 0, 1e-3);
+        mb.setOneQ(s, 4, 1e-4);
+        mb.setOneQ(s, 5, -1e-4);
+    }
+    sys.realize(s, SimTK::Stage::Velocity);
+    SimTK::Matrix K, D;
+    model.calcElementStiffnessDamping(s, K, D);
+    for (int b = 3; b <= 10; ++b) {
+        const int u0 = matter.getMobilizedBody(SimTK::MobilizedBodyIndex(b)).getFirstUIndex(s);
+        EXPECT_TRUE(isPositiveDefinite(K, u0, 6)) << "body " << b;
+        // The shear row is the scaled one: A lo k11_neg on this branch.
+        EXPECT_NEAR(K(u0 + 5, u0 + 5), e6A(b) * lo * 50e3, 1e-6) << "body " << b;
+    }
+    try {
+        SimbodyModel soft(applyEffect("shear_compliance", {0.05}, cs, base).model, loadDrive(cs));
+        ADD_FAILURE() << "factor 0.05 built a model whose elements are not positive definite";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

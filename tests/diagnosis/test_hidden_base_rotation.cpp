@@ -140,6 +140,26 @@ TEST(HiddenLivingNeck, UpperJointNonlinearNamedWhenHidden) {
     EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
 }
 
+// shear_compliance (issue 14: the anterior shear compliance the head-lag
+// study found decisive) on the same independent truth: nbdl_truth writes it
+// from its definition (k11_pos and k11_neg of every element times the
+// factor, the couplings and damping as written; checked against the
+// catalog's effect through Simbody in tests/sim/test_nbdl_independent), the
+// factor drawn over the catalog's bounds (0.1-1, log) until it changes the
+// compared channels by 5 %; lab noise; against the rivals that also let the
+// head lag or turn differently (a softer or nonlinear C0-C1, a time shift).
+// Named top-1, its factor within 10 % (calcSizeError), a positive gain.
+TEST(HiddenLivingNeck, ShearComplianceNamedWhenHidden) {
+    const truth::TrialOutcome o =
+        runIndependent("shear_compliance", 303, "HiddenLivingNeck.ShearComplianceNamedWhenHidden",
+                       {"shear_compliance", "upper_joint_compliance", "upper_joint_nonlinear", "time_offset"});
+    SCOPED_TRACE("truth: " + o.truth.dump());
+    EXPECT_GE(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
+    EXPECT_EQ(o.verdict, "shear_compliance");
+    EXPECT_LE(o.size_error, 0.1) << "the factor (calcSizeError)";
+    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
+}
+
 // SELF-CHECK: truth made by the same effect code. active_muscles (issue 14
 // part 5) has no independent truth: truth/nbdl_truth.h models passive
 // muscles only (no excitation, no reflex), so this draw is made by

@@ -122,7 +122,8 @@ TEST(NbdlIndependent, EnergyBalance) {
                                        {"out_of_catalog", "flexion_stop", "", {{"level", 0}, {"angle", 5}, {"k", 500}}, ""},
                                        {"out_of_catalog", "chin_contact", "", {{"angle", 80}, {"k", 100}}, ""},
                                        {"in_catalog", "base_rotation", "", {}, ""},
-                                       {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""}};
+                                       {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""},
+                                       {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""}};
     for (const auto& mech : ms) {
         const NbdlTrace tr = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, 50);
         double worst = 0;
@@ -160,6 +161,7 @@ TEST(NbdlIndependent, SameFormMechanismsAgreeWithTheCatalog) {
         {"in_catalog", "gravity_offset", "", {}, ""},
         {"in_catalog", "base_rotation", "", {}, ""},
         {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""},
+        {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""},
     };
     for (const auto& mech : ms) {
         const NbdlTrace a = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));

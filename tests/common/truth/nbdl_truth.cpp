@@ -202,6 +202,14 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
         S.zone = true;
         S.zoneWidth = mech.param("width") * M_PI / 180;
         S.zoneKEnd = mech.param("k_end");
+    } else if (id == "shear_compliance") {
+        // Every motion segment slides more easily along its own x (the
+        // anterior-posterior shear): k11 of both signs times the factor at
+        // every level; couplings, damping and A as written.
+        for (auto& e : S.elements) {
+            e.k11p *= mech.param("factor");
+            e.k11n *= mech.param("factor");
+        }
     } else if (id == "added_head_mass") {
         Body& H = S.bodies[S.head];
         H.ps.push_back({mech.param("mass"), 0.0, H.ps[0].d + V2{mech.param("dx") * 1e-3, 0}});
@@ -508,6 +516,10 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTra
         d = "C0-C1's flexion stiffness k55 times the factor, and a moment k_end sgn(phi) (|phi| - w)^2 beside the "
             "element beyond the neutral zone's half width w (written here from the law's definition, applied as a "
             "moment between the absolute bodies)";
+    } else if (id == "shear_compliance") {
+        m.params = {{"factor", logUni(g, 0.1, 1.0)}};
+        d = "the shear stiffness k11 (both signs) of every element times the factor (the elements' x row written "
+            "here, the couplings k13, k15 and damping d11 unchanged)";
     } else if (id == "added_head_mass") {
         m.params = {{"mass", logUni(g, 0.05, 2)}, {"dx", uni(g, -50, 50)}};
         d = "a point mass on the head's x axis, dx from its cg: a second particle in the head's sums; the sensor stays "
