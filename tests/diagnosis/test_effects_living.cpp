@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/case_copy.h"
+#include "common/double_integral.h"
 
 namespace neckval {
 namespace {
@@ -261,6 +262,56 @@ TEST(EffectsLiving, ShearComplianceLowerBoundKeepsEveryElementPositiveDefinite) 
         ADD_FAILURE() << "factor 0.05 built a model whose elements are not positive definite";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos) << e.what();
+    }
+}
+
+// t1_motion (issue 14 part 5): the case's measured T1 z translation and
+// rotation ([[input.extra]], variant t1_motion) added to the x slide of the
+// baseline. Read back from the built model with the base prescribed at
+// time t (the neck's response does not enter): T1's origin (the pivot)
+// moves along lab z by the exact double integral of the z table and T1
+// turns by that of the angular table, about lab y. 1e-9 m and 1e-9 rad:
+// the drive integrates the tables exactly (tests/model/test_base_motion);
+// at 80, 120, 160 ms the mean T1 z is -1.1, 8.3, 12.3 mm and its rotation
+// 1.8, 15.1, 20.8 deg (the double integrals, computed here), far above. The effect's tables are the
+// variant's (same parameter tables), and it does not apply twice.
+TEST(EffectsLiving, T1MotionAddsTheMeasuredZAndPitchToTheSlide) {
+    const CaseSpec cs = frontal();
+    const ModelSpec base = cs.modelFor("baseline");
+    std::string why;
+    EXPECT_TRUE(findEffectParams("t1_motion", cs, base, &why).empty());  // a switch
+    ASSERT_EQ(why, "");
+    const EffectedModel e = applyEffect("t1_motion", {}, cs, base);
+    const ModelSpec variant = cs.modelFor("t1_motion");
+    for (const char* p : {"T2.translation2_accel", "T2.rotation_accel_y"}) {
+        ASSERT_TRUE(e.model.params.count(p)) << p;
+        EXPECT_EQ(e.model.params.at(p).of_time->values, variant.params.at(p).of_time->values) << p;
+        EXPECT_EQ(e.model.params.at(p).of_time->times, variant.params.at(p).of_time->times) << p;
+    }
+    EXPECT_EQ(e.model.params.at("T2.rotation_pivot").value, variant.params.at("T2.rotation_pivot").value);
+    findEffectParams("t1_motion", cs, variant, &why);
+    EXPECT_EQ(why, "the variant already drives the base beyond the x slide");
+
+    const InputExtraSpec *z = nullptr, *pitch = nullptr;
+    for (const auto& x : cs.input.extra) (x.motion == "translation" ? z : pitch) = &x;
+    ASSERT_TRUE(z && pitch);
+    SimbodyModel model(e.model, loadDrive(cs));
+    const SimTK::MultibodySystem& sys = model.getSystem();
+    ChannelSpec oz = channel("displacement_lab", "", "z");
+    oz.body = "T1";
+    oz.point = "origin";
+    ChannelSpec turn = channel("rotation_bryant", "", "y"), tilt = channel("rotation_bryant", "", "x");
+    turn.body = tilt.body = "T1";
+    for (const double t : {0.08, 0.12, 0.16}) {
+        SimTK::State s = model.makeInitialState();
+        s.setTime(t);
+        sys.realize(s, SimTK::Stage::Time);
+        sys.prescribe(s);
+        sys.realize(s, SimTK::Stage::Position);
+        const double Z = testing::calcDoubleIntegral(z->t, z->accel, t), th = testing::calcDoubleIntegral(pitch->t, pitch->accel, t);
+        EXPECT_NEAR(model.calcChannel(s, oz), Z, 1e-9) << "t = " << t;
+        EXPECT_NEAR(model.calcChannel(s, turn), th, 1e-9) << "t = " << t;  // T1's turn from rest about lab y
+        EXPECT_NEAR(model.calcChannel(s, tilt), 0.0, 1e-12) << "a pitch about y only";
     }
 }
 

@@ -160,6 +160,26 @@ TEST(HiddenLivingNeck, ShearComplianceNamedWhenHidden) {
     EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
 }
 
+// t1_motion (issue 14 part 5: the measured T1 z translation and rotation
+// added to the x slide) on the same independent truth: nbdl_truth lifts
+// the base along lab z by its own double integral of the case's
+// [[input.extra]] z table and pitches it as base_rotation (checked against
+// the catalog's effect through Simbody in tests/sim/test_nbdl_independent).
+// A switch of fixed size, as base_rotation, which is its closest rival
+// (the same pitch without the lift) and is among the candidates: named
+// top-1 and not ambiguous with it, the free scales back near the truth
+// (1, the model as given) within 10 %, a positive gain.
+TEST(HiddenLivingNeck, T1MotionNamedWhenHidden) {
+    const truth::TrialOutcome o = runIndependent("t1_motion", 304, "HiddenLivingNeck.T1MotionNamedWhenHidden",
+                                                 {"t1_motion", "base_rotation", "upper_joint_compliance", "time_offset"});
+    SCOPED_TRACE("truth: " + o.truth.dump());
+    EXPECT_GT(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
+    EXPECT_EQ(o.verdict, "t1_motion");
+    for (const auto& a : o.ambiguous_with) EXPECT_NE(a, "base_rotation");
+    for (const auto& [n, v] : o.expected_fit) EXPECT_NEAR(v, 1.0, 0.1) << n << " (truth: the model as given)";
+    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
+}
+
 // SELF-CHECK: truth made by the same effect code. active_muscles (issue 14
 // part 5) has no independent truth: truth/nbdl_truth.h models passive
 // muscles only (no excitation, no reflex), so this draw is made by

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "common/double_integral.h"
+
 namespace neckval {
 namespace {
 
@@ -33,17 +35,8 @@ const std::vector<double> kAx = {0, -40, -150, -220, -90, -20, 0, 0};  // m/s^2
 const std::vector<double> kAz = {0, 15, 40, -30, -10, 5, 0, 0};        // m/s^2
 const std::vector<double> kAl = {0, 60, 200, 90, -150, -120, 0, 0};    // rad/s^2
 
-// Exact double integral from rest of a table linear between samples.
-double calcDoubleIntegral(const std::vector<double>& a, double t) {
-    double v = 0, x = 0;
-    for (size_t i = 0; i + 1 < kT.size() && kT[i] < t; ++i) {
-        const double h = std::min(t, kT[i + 1]) - kT[i];
-        const double slope = (a[i + 1] - a[i]) / (kT[i + 1] - kT[i]);
-        x += v * h + a[i] * h * h / 2 + slope * h * h * h / 6;
-        v += a[i] * h + slope * h * h / 2;
-    }
-    return x;
-}
+// Exact double integral from rest of a table on kT (common/double_integral.h).
+double calcDoubleIntegral(const std::vector<double>& a, double t) { return testing::calcDoubleIntegral(kT, a, t); }
 
 std::string columnLine(size_t i) {
     return std::to_string(kT[i]) + "," + std::to_string(kAx[i]) + "," + std::to_string(kAz[i]) + "," +

@@ -123,7 +123,8 @@ TEST(NbdlIndependent, EnergyBalance) {
                                        {"out_of_catalog", "chin_contact", "", {{"angle", 80}, {"k", 100}}, ""},
                                        {"in_catalog", "base_rotation", "", {}, ""},
                                        {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""},
-                                       {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""}};
+                                       {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""},
+                                       {"in_catalog", "t1_motion", "", {}, ""}};
     for (const auto& mech : ms) {
         const NbdlTrace tr = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, 50);
         double worst = 0;
@@ -140,7 +141,8 @@ TEST(NbdlIndependent, EnergyBalance) {
 // Same physics, two paths: the catalog's effect through Simbody against
 // this truth's definition at a fixed mid-range size. Bands 0.02 g on the
 // head accelerations and 0.05 deg on its rotation (measured effect-free:
-// 0.002 g, 0.005 deg; the time-varying A and the rotating base are
+// 0.002 g, 0.005 deg; shear_compliance x0.3 the same, t1_motion 0.003 g,
+// 0.008 deg, 2026-12-24; the time-varying A and the moving base are
 // evaluated per step by both), well under the 5 % of RMS a draw must
 // change; except the head accelerations with added_head_mass, where the
 // truth's sensor stays at the head's own cg while the catalog's channel
@@ -162,6 +164,7 @@ TEST(NbdlIndependent, SameFormMechanismsAgreeWithTheCatalog) {
         {"in_catalog", "base_rotation", "", {}, ""},
         {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""},
         {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""},
+        {"in_catalog", "t1_motion", "", {}, ""},
     };
     for (const auto& mech : ms) {
         const NbdlTrace a = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));

@@ -78,6 +78,7 @@ struct Setup {
     int c7t1 = -1;
     int nState = 0;
     bool baseRot = false;
+    bool baseLift = false;  // t1_motion: the base also moves along lab z
     // Mechanism sizes (SI).
     double friction = 0, omega0 = 0.5;  // N m, rad/s
     int stopLevel = -1;
@@ -215,6 +216,9 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
         H.ps.push_back({mech.param("mass"), 0.0, H.ps[0].d + V2{mech.param("dx") * 1e-3, 0}});
     } else if (id == "base_rotation") {
         S.baseRot = true;
+    } else if (id == "t1_motion") {
+        S.baseRot = true;
+        S.baseLift = true;
     } else if (id == "coulomb_friction") {
         S.friction = mech.param("moment");
     } else if (id == "chin_contact") {
@@ -262,11 +266,14 @@ struct Outputs {
 
 struct Inputs {
     const NbdlInputs* in;
-    bool rot;
+    bool rot, lift;
 };
 
-void baseMotion(const Inputs& I, double t, double& xb, double& vb, double& thb, double& wb) {
+// The base's slide (x_b, v_b), lift along lab z (z_b, w_zb) and pitch.
+void baseMotion(const Inputs& I, double t, double& xb, double& vb, double& zb, double& vzb, double& thb, double& wb) {
     xb = I.in->slide.pos(t), vb = I.in->slide.vel(t);
+    zb = I.lift ? I.in->lift.pos(t) : 0.0;
+    vzb = I.lift ? I.in->lift.vel(t) : 0.0;
     thb = I.rot ? I.in->rotation.pos(t) : 0.0;
     wb = I.rot ? I.in->rotation.vel(t) : 0.0;
 }
@@ -274,8 +281,8 @@ void baseMotion(const Inputs& I, double t, double& xb, double& vb, double& thb, 
 void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double* dy, Outputs* out) {
     const size_t nb = S.bodies.size();
     std::vector<Kin> k(nb);
-    double xb, vb, thb, wb;
-    baseMotion(I, t, xb, vb, thb, wb);
+    double xb, vb, zb, vzb, thb, wb;
+    baseMotion(I, t, xb, vb, zb, vzb, thb, wb);
     const V2 pivot{I.in->pivot.at(0), I.in->pivot.at(1)};
     for (size_t b = 0; b < nb; ++b) {
         const Body& B = S.bodies[b];
@@ -284,7 +291,7 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
             k[b] = {{q[0], q[1]}, {q[3], q[4]}, q[2], q[5]};
         } else {  // the base: slid by x_b, pitched by th_b about the pivot
             const V2 e = rot(thb, B.o0 - pivot);
-            k[b] = {pivot + V2{xb, 0} + e, V2{vb, 0} + wb * perp(e), B.th0 + thb, wb};
+            k[b] = {pivot + V2{xb, zb} + e, V2{vb, vzb} + wb * perp(e), B.th0 + thb, wb};
         }
     }
     std::vector<V2> F(nb);
@@ -426,7 +433,7 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
 }
 
 NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int outEvery) {
-    const Inputs I{&in, S.baseRot};
+    const Inputs I{&in, S.baseRot, S.baseLift};
     std::vector<double> y(static_cast<size_t>(S.nState), 0.0);
     for (const auto& B : S.bodies)
         if (B.moving) y[B.slot] = B.o0.x, y[B.slot + 1] = B.o0.z, y[B.slot + 2] = B.th0;
@@ -441,10 +448,10 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
         evaluate(S, I, t, y.data(), dy.data(), &o);
         const double th = y[H.slot + 2];
         const V2 oh{y[H.slot], y[H.slot + 1]};
-        double xb, vb, thb, wb;
-        baseMotion(I, t, xb, vb, thb, wb);
+        double xb, vb, zb, vzb, thb, wb;
+        baseMotion(I, t, xb, vb, zb, vzb, thb, wb);
         const V2 pivot{in.pivot[0], in.pivot[1]};
-        const V2 oT1 = pivot + V2{xb, 0} + rot(thb, T1.o0 - pivot);
+        const V2 oT1 = pivot + V2{xb, zb} + rot(thb, T1.o0 - pivot);
         const V2 cg = oh + rot(th, S.headCg) - oT1;
         const V2 line = oh - oT1;
         tr.t.push_back(t);
@@ -533,6 +540,9 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTra
     } else if (id == "base_rotation") {
         d = "the base (T2 with T1) pitched about T1's rest origin by the measured mean T1 rotation (its angular "
             "acceleration, the case's [diagnosis] base_rotation file, integrated here)";
+    } else if (id == "t1_motion") {
+        d = "the base (T2 with T1) lifted along lab z by the measured mean T1 z acceleration (the case's "
+            "[[input.extra]] translation file, integrated here) and pitched about T1's rest origin as base_rotation";
     } else if (id == "scales") {
         m.kind = "parameter_only";
         m.expected = "recalibrate";
@@ -679,6 +689,14 @@ NbdlInputs loadNbdlInputs(const CaseSpec& cs) {
     NbdlInputs in;
     in.slide = loadNbdlPulse(cs);
     in.rotation = loadNbdlRotation(cs);
+    // The case's [[input.extra]] translation (t1_motion): its file read
+    // here; the axis must be lab z (the sagittal plane's other direction).
+    for (const auto& x : cs.input.extra) {
+        if (x.motion != "translation") continue;
+        if (x.axis.size() != 3 || std::abs(x.axis[0]) + std::abs(x.axis[1]) > 0 || x.axis[2] != 1)
+            throw std::invalid_argument("nbdl truth: an [[input.extra]] translation must be along lab z");
+        in.lift = loadNbdlColumn(cs.dir + "/" + x.file, x.column);
+    }
     // The pivot's (T1's) rest origin: the chain of p_parent and rest angles from the base.
     const ModelSpec& m = cs.model;
     V2 o;
@@ -782,7 +800,7 @@ NbdlDraw drawNbdl(const ModelSpec& model, const NbdlInputs& in, const std::strin
         d.mechanism = makeMechanism(id, g, nominal, model.elements6.size());
         d.clean = solveNbdl(model, in, d.mechanism, 1e-5, tEnd, every);
         d.rms_change = calcNbdlRmsChange(d.clean, nominal, channels, t_scored);
-        if (id == "none" || id == "base_rotation" || id == "gravity_offset" || d.rms_change >= min_rms ||
+        if (id == "none" || id == "base_rotation" || id == "t1_motion" || id == "gravity_offset" || d.rms_change >= min_rms ||
             d.attempts >= 30)
             break;
     }

@@ -21,7 +21,10 @@
 // block diagonal and each block is solved by Cramer's rule. The base (T2,
 // T1 welded at its rest pose) is prescribed: x_b(t) the exact double
 // integral of the T1 x acceleration, linear between the CSV's samples
-// (from rest), and for base_rotation a pitch th_b(t) about T1's rest origin.
+// (from rest), for base_rotation a pitch th_b(t) about T1's rest origin,
+// and for t1_motion that pitch and a lift z_b(t) along lab z (the double
+// integral of the case's [[input.extra]] z table): every base point at
+// pivot + (x_b, z_b) + R(th_b) (p0 - pivot).
 // The 6x6 element of a joint between P (lower) and C (upper): the rest
 // frame F at o_P + R(th_P) s (s = p_parent), turned by th_F = th_P +
 // rest_angle_y; deformation t = R(th_F)^T (o_C - o_F), phi = th_C - th_F,
@@ -113,7 +116,8 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
 
 struct NbdlInputs {
     NbdlPulse slide;            // base x acceleration
-    NbdlPulse rotation;         // base pitch acceleration (base_rotation only)
+    NbdlPulse rotation;         // base pitch acceleration (base_rotation, t1_motion)
+    NbdlPulse lift;             // base z acceleration (t1_motion: the case's [[input.extra]] translation)
     std::vector<double> pivot;  // lab (x, z) of the base_rotation pivot's (T1's) rest origin
 };
 NbdlInputs loadNbdlInputs(const CaseSpec& cs);
