@@ -7,7 +7,8 @@
 // not model/drive, not diagnose/effects. Parameters are read from the
 // parsed model spec (masses, centres, Iyy, the joints' rest poses, the 6x6
 // coefficients and A, the muscle points, areas and law); the T1 x pulse
-// (and for base_rotation the T1 pitch) from the case's CSV here.
+// (for base_rotation the T1 pitch, for t1_motion also the T1 z) from the
+// case's CSVs here.
 //
 // Theory. Lab x forward, z up, pitch theta about y (positive: z toward x,
 // flexion). R(th) maps a body's (x, z) to the lab: (c x + s z, -s x + c z).
@@ -64,7 +65,8 @@
 // catalog effect.
 // Limits: the bodies named `head` and `T1` (the model file's names) are
 // the head and the welded T1; passive muscles only (the baseline variant: [muscle_active]
-// off, the nominal initial geometry, no [[input.extra]] motion); the dry
+// off, the nominal initial geometry, no [[input.extra]] motion but the
+// t1_motion mechanism's own); the dry
 // friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
 // moment; the stop and the chin contact are linear elastic, the contact a
 // moment between the head and T1 (not a force at a chin point).
