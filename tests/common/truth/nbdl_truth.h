@@ -7,7 +7,8 @@
 // not model/drive, not diagnose/effects. Parameters are read from the
 // parsed model spec (masses, centres, Iyy, the joints' rest poses, the 6x6
 // coefficients and A, the muscle points, areas and law); the T1 x pulse
-// (and for base_rotation the T1 pitch) from the case's CSV here.
+// (for base_rotation the T1 pitch, for t1_motion also the T1 z) from the
+// case's CSVs here.
 //
 // Theory. Lab x forward, z up, pitch theta about y (positive: z toward x,
 // flexion). R(th) maps a body's (x, z) to the lab: (c x + s z, -s x + c z).
@@ -21,7 +22,10 @@
 // block diagonal and each block is solved by Cramer's rule. The base (T2,
 // T1 welded at its rest pose) is prescribed: x_b(t) the exact double
 // integral of the T1 x acceleration, linear between the CSV's samples
-// (from rest), and for base_rotation a pitch th_b(t) about T1's rest origin.
+// (from rest), for base_rotation a pitch th_b(t) about T1's rest origin,
+// and for t1_motion that pitch and a lift z_b(t) along lab z (the double
+// integral of the case's [[input.extra]] z table): every base point at
+// pivot + (x_b, z_b) + R(th_b) (p0 - pivot).
 // The 6x6 element of a joint between P (lower) and C (upper): the rest
 // frame F at o_P + R(th_P) s (s = p_parent), turned by th_F = th_P +
 // rest_angle_y; deformation t = R(th_F)^T (o_C - o_F), phi = th_C - th_F,
@@ -61,7 +65,8 @@
 // catalog effect.
 // Limits: the bodies named `head` and `T1` (the model file's names) are
 // the head and the welded T1; passive muscles only (the baseline variant: [muscle_active]
-// off, the nominal initial geometry, no [[input.extra]] motion); the dry
+// off, the nominal initial geometry, no [[input.extra]] motion but the
+// t1_motion mechanism's own); the dry
 // friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
 // moment; the stop and the chin contact are linear elastic, the contact a
 // moment between the head and T1 (not a force at a chin point).
@@ -113,7 +118,8 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
 
 struct NbdlInputs {
     NbdlPulse slide;            // base x acceleration
-    NbdlPulse rotation;         // base pitch acceleration (base_rotation only)
+    NbdlPulse rotation;         // base pitch acceleration (base_rotation, t1_motion)
+    NbdlPulse lift;             // base z acceleration (t1_motion: the case's [[input.extra]] translation)
     std::vector<double> pivot;  // lab (x, z) of the base_rotation pivot's (T1's) rest origin
 };
 NbdlInputs loadNbdlInputs(const CaseSpec& cs);
