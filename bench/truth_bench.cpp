@@ -287,7 +287,20 @@ int main(int argc, char** argv) {
     if (!out.empty()) {
         std::ofstream f(out);
         for (size_t k = 0; k < res.size(); ++k)
-            if (errors[k].empty() && !res[k].skipped) f << res[k].truth.dump() << "\n";
+            if (errors[k].empty() && !res[k].skipped) {
+                // truth.json plus the scores the summaries use (sizes, onsets:
+                // null when not applicable) and, apart, the wall time (the
+                // only field that differs between reruns of a draw).
+                nlohmann::json line = res[k].truth;
+                if (!line.contains("case")) line["case"] = theCase.id;
+                const auto num = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
+                line["score"] = {{"size_error", num(res[k].size_error)},
+                                 {"onset_error_ms", num(res[k].onset_error_ms)},
+                                 {"wrong_confident", res[k].wrong_confident},
+                                 {"wrong_verdict_confident", res[k].wrong_verdict_confident}};
+                line["wall_seconds"] = res[k].wall_seconds;
+                f << line.dump() << "\n";
+            }
         if (!f) {
             std::fprintf(stderr, "neckval_truth_bench: error: cannot write %s\n", out.c_str());
             return 1;
