@@ -834,19 +834,38 @@ void DiagnosisContext::testResiduals(const std::vector<const ModelCandidate*>& a
 // short event, a joint stop's impact, that smoothing dilutes). Measured on
 // the nominal residuals of 200 truth draws per mechanism
 // (bench/noise_gate_explore.cpp; bench/README.md, "The noise gate").
+namespace {
+
+// One model's residuals in R.residuals: how many channels fail Ljung-Box,
+// the largest structured part and the largest peak.
+struct ResidualShape {
+    int nonWhite = 0, n = 0;
+    const ResidualStats *most = nullptr, *peak = nullptr;
+    // Most channels not white (the caller adds the objective gate).
+    bool notWhite() const { return n > 0 && 2 * nonWhite > n; }
+};
+
+ResidualShape shapeOf(const DiagnosisResult& R, const std::string& model) {
+    ResidualShape s;
+    for (const auto& rs : R.residuals)
+        if (rs.model == model) {
+            ++s.n;
+            s.nonWhite += !rs.white;
+            if (!s.most || rs.structured > s.most->structured) s.most = &rs;
+            if (!s.peak || rs.peak_over_noise > s.peak->peak_over_noise) s.peak = &rs;
+        }
+    return s;
+}
+
+}  // namespace
+
 void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
                       DiagnosisResult& R) {
     R.verdict_whiteness_only = R.verdict;
     if (R.verdict != "none") return;
-    int nonWhite = 0, n = 0;
-    const ResidualStats *most = nullptr, *peak = nullptr;  // the largest structured part, the largest peak
-    for (const auto& rs : R.residuals)
-        if (rs.model == "nominal") {
-            ++n;
-            nonWhite += !rs.white;
-            if (!most || rs.structured > most->structured) most = &rs;
-            if (!peak || rs.peak_over_noise > peak->peak_over_noise) peak = &rs;
-        }
+    const ResidualShape shape = shapeOf(R, "nominal");
+    const int nonWhite = shape.nonWhite, n = shape.n;
+    const ResidualStats *most = shape.most, *peak = shape.peak;  // the largest structured part, the largest peak
     // A misfit below 1 % of the reference RMS is adequate whatever its
     // structure (a model against its own output leaves only
     // integration-level, correlated, residuals).
@@ -879,6 +898,41 @@ void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, cons
         most->structured >= R.min_change ? fmt::format("at or above the {:.0f} % floor", 100 * R.min_change)
                                          : fmt::format("a peak no stationary noise reaches ({:.0f} sd)", kPeakOverNoise),
         b->id, std::to_string(b->fit.best.objective), std::to_string(nom.fit.best.objective));
+}
+
+// A named effect is the best of the catalog's candidates; its BIC and
+// held-out weights say how it compares with them, assuming one of them is
+// the truth. When its own residuals are structured (most channels fail
+// Ljung-Box, the objective exceeds 1e-4, and some channel's structured
+// part reaches the floor, [diagnosis] min_change: the smallest change an
+// effect must add to be named is left unexplained by the name), the data
+// say that assumption fails: a mechanism the catalog lacks is
+// being absorbed by the effect that bends furthest towards it (issue 15:
+// VDT B9 dry friction on the slip read rotational_quadratic_damping at
+// 0.960, its own residual on head_accel_x still 5.1 % structured). Then
+// the weights are not the probability that the name is right, and the
+// confidence is capped at 0.5 (no better than even): the name stays, as
+// the nearest the catalog gets. checkUnexplained's other sign of structure,
+// a peak of kPeakOverNoise sd, is not used here: NBDL's nine channels leave
+// peaks of 16-22 sd after right fits (an upper-joint compliance named at
+// 0.89, a recalibration at 0.83) with structured parts of 0.7-1.3 %.
+// Measured on the truth bench's draws (bench/README.md, "Issue 15 item 5
+// on the current code").
+void checkNamedResiduals(const std::vector<ModelCandidate>& eff, DiagnosisResult& R) {
+    const ModelCandidate* named = nullptr;
+    for (const auto& c : eff)
+        if (c.id == R.verdict && c.id == R.best_id) named = &c;
+    if (!named || !named->fit.best.ok || named->fit.best.objective <= 1e-4 || R.confidence <= kStructuredNameCap) return;
+    const ResidualShape shape = shapeOf(R, named->id);
+    if (!shape.notWhite() || shape.most->structured < R.min_change) return;
+    R.confidence_before_residuals = R.confidence;
+    R.confidence = kStructuredNameCap;
+    R.verdict_text += fmt::format(
+        ". Its own residuals are still structured (not white in {} of {} channels; structured part up to {:.1f} % "
+        "of the RMS ({}), largest excursion {:.1f} robust noise sd ({})): the catalog may not hold the mechanism, "
+        "so the confidence ({:.2f} among the candidates) is capped at {:.1f}",
+        shape.nonWhite, shape.n, 100 * shape.most->structured, shape.most->channel, shape.peak->peak_over_noise,
+        shape.peak->channel, R.confidence_before_residuals, kStructuredNameCap);
 }
 
 namespace {
@@ -1081,6 +1135,7 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     x.testResiduals(analysed, R);
     checkUnexplained(nom, rec, eff, R);
     if (R.verdict == "unexplained") R.decided_by = "residuals";
+    checkNamedResiduals(eff, R);
     if (!windowFits.empty()) x.testWindowConstancy(R);  // 6b
     // The best effect's own onset is the sharper breakpoint estimate.
     for (const auto& c : R.candidates)
@@ -1107,6 +1162,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     j["variant"] = r.variant;
     j["reference"] = r.reference_label;
     j["verdict"] = {{"id", r.verdict}, {"text", r.verdict_text}, {"confidence", num(r.confidence)}, {"decided_by", r.decided_by}, {"set_aside", r.set_aside}, {"set_aside_bic_weight", num(r.set_aside_weight)}, {"ambiguous_with", r.ambiguous_with}, {"threshold_bic", num(r.threshold)}, {"min_change", num(r.min_change)}, {"below_floor", r.below_floor}, {"whiteness_only", r.verdict_whiteness_only}, {"threshold_source", r.threshold_source}};
+    if (!std::isnan(r.confidence_before_residuals)) j["verdict"]["confidence_before_residuals"] = r.confidence_before_residuals;
     if (!r.held_out.best.empty()) {
         json ho = json::array();
         for (const auto& h : r.held_out.scores) ho.push_back({{"id", h.id}, {"minus2logL", num(h.m2logL)}, {"weight", num(h.weight)}});

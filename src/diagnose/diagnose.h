@@ -47,6 +47,7 @@
 // Limits: pairs only of the best effect with the next two (3b); the
 // likelihood is Gaussian; the bootstrap, when asked for, costs B times the fits.
 #pragma once
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -211,6 +212,8 @@ struct DiagnosisResult {
     // ramp at 0.43 set aside read "recalibrate" at 1.000 when the floor's
     // candidates' weights were added to recalibrate's 0.32).
     double confidence = 0;
+    // The confidence before checkNamedResiduals capped it (NaN when it did not).
+    double confidence_before_residuals = NAN;
     // What decided the verdict against the evidence, when something did:
     // "bic" (the verdict's model holds the largest BIC weight), "threshold"
     // (a candidate with more weight did not beat its rival by R.threshold:
@@ -274,6 +277,15 @@ ResidualStats testResidual(const FitTarget& T, size_t ch, const std::vector<doub
 // R.residuals (model "nominal"); exposed for its unit test.
 void checkUnexplained(const ModelCandidate& nom, const ModelCandidate& rec, const std::vector<ModelCandidate>& eff,
                       DiagnosisResult& R);
+
+// After checkUnexplained: the confidence of a named effect (verdict ==
+// best_id, an effect candidate of eff) whose own residuals (R.residuals,
+// model = the effect) are structured (most channels not white, objective
+// above 1e-4, a structured part at R.min_change in some channel) is capped
+// at kStructuredNameCap, with the reason in the text; the name stays.
+// Exposed for its unit test.
+constexpr double kStructuredNameCap = 0.5;
+void checkNamedResiduals(const std::vector<ModelCandidate>& eff, DiagnosisResult& R);
 
 MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
                         const std::string& id, const std::vector<EffectParam>& params);

@@ -19,6 +19,7 @@
 #include "io/spec_io.h"
 #include "truth/measure.h"
 #include "truth/trial.h"
+#include "truth/vdt_b9_truth.h"
 #include "truth/vdt_truth.h"
 
 namespace neckval::truth {
@@ -87,6 +88,34 @@ TEST(GatedConfidence, ARampTheGatesSetAsideKeepsItsWeightAgainstRecalibrate) {
     const auto j = toJson(r, cs);
     EXPECT_EQ(j["verdict"]["decided_by"], r.decided_by);
     EXPECT_EQ(j["verdict"]["set_aside"], top->id);
+}
+
+// A name the catalog's weights carry but its own residuals do not
+// (checkNamedResiduals): bench/truth_bench's VDT B9 draw 23 of seed 26,
+// digitised (tests/common/truth/vdt_b9_truth.h: Lagrange's equations by
+// hand; dry friction on the slip, 14.6 N, tanh below 5 mm/s, changing the
+// compared RMS by 5.6 %; out of the catalog), diagnosed blind on table_4_2
+// as the bench does (quick budget, about 20 s). Before the check it read
+// rotational_quadratic_damping at 0.960 (BIC 0.960, held out 1.000), its
+// own residual on head_accel_x 5.1 % structured: a confident wrong name.
+TEST(GatedConfidence, DryFrictionAbsorbedByAnEffectIsNotNamedConfidently) {
+    const CaseSpec b9 = loadCase(std::string(NECKVAL_SOURCE_DIR) + "/cases/vdt-10gz-b9");
+    TrialRequest rq;
+    rq.seed = 26;
+    rq.index = 23;
+    rq.mechanism = "coulomb_friction";
+    rq.noise = "digitised";
+    const TrialOutcome o = runVdtB9Trial(b9, rq);
+    std::printf("%s -> %s at %.3f (%s)\n", o.truth.dump().c_str(), o.verdict.c_str(), o.confidence, o.right ? "right" : "wrong");
+    ASSERT_EQ(o.kind, "out_of_catalog");
+    ASSERT_GE(o.rms_change, 0.05) << "the issue's size";
+    // The rule for a mechanism the catalog lacks: unexplained, or
+    // nothing named above 0.5; and never a wrong name at >= 0.95.
+    EXPECT_TRUE(o.right) << o.verdict << " at " << o.confidence;
+    EXPECT_FALSE(o.wrong_confident);
+    if (o.named) {
+        EXPECT_LE(o.confidence, kStructuredNameCap);
+    }
 }
 
 }  // namespace

@@ -256,6 +256,68 @@ TEST(Verdict, AShortEventBelowTheFloorIsUnexplainedByItsPeak) {
     EXPECT_NE(u.R.verdict_text.find("a peak no stationary noise reaches"), std::string::npos) << u.R.verdict_text;
 }
 
+// checkNamedResiduals on a named effect's own residuals: the same lab
+// noise (30 dB, AR(1) 3 ms, CFC 60, offset, drift), and with the 10 Hz
+// misfit of AMisfitAboveTheFloorOnLabNoiseIsUnexplained (5 % of the RMS,
+// structured part above 3.5 %) left over: what an effect that bends
+// towards a mechanism the catalog lacks leaves (issue 15: VDT B9 dry
+// friction named rotational_quadratic_damping at 0.960, its residual on
+// head_accel_x 5.1 % structured).
+struct Named {
+    FitTarget T = biosidGrid();
+    std::vector<ModelCandidate> eff = {candidate("rotational_quadratic_damping", -20, 0.024)};
+    DiagnosisResult R;
+    Named() {
+        R.min_change = 0.02;
+        R.verdict = R.best_id = "rotational_quadratic_damping";
+        R.verdict_text = "rotational_quadratic_damping: rotational damping grows with speed";
+        R.confidence = 0.960;
+    }
+    void check(bool misfit, double objective = 6.6e-3) {
+        std::mt19937_64 g(15);
+        const std::vector<double> input(T.t.size(), 0.0);
+        for (size_t c = 0; c < 2; ++c) {
+            std::vector<double> r = labNoise(T, T.scale[c], 30, 3e-3, 60, 0.02, 0.015, g);
+            double ss = 0;
+            for (double t : T.t) ss += std::pow(std::exp(-t / 0.1) * std::sin(2 * M_PI * 10 * t), 2);
+            const double a = 0.05 * T.scale[c] / std::sqrt(ss / static_cast<double>(T.t.size()));
+            if (misfit)
+                for (size_t k = 0; k < T.t.size(); ++k) r[k] += a * std::exp(-T.t[k] / 0.1) * std::sin(2 * M_PI * 10 * T.t[k]);
+            R.residuals.push_back(testResidual(T, c, input, r, "rotational_quadratic_damping"));
+        }
+        eff[0].fit.best.objective = objective;  // the draw's: 6.6e-3
+        checkNamedResiduals(eff, R);
+    }
+};
+
+TEST(Verdict, ANameWhoseOwnResidualsAreStructuredIsNotConfident) {
+    Named u;
+    u.check(true);
+    for (const auto& rs : u.R.residuals) EXPECT_GT(rs.structured, 0.035) << rs.channel;
+    EXPECT_EQ(u.R.verdict, "rotational_quadratic_damping") << "the name stays: the catalog's nearest";
+    EXPECT_DOUBLE_EQ(u.R.confidence, kStructuredNameCap) << u.R.verdict_text;
+    EXPECT_DOUBLE_EQ(u.R.confidence_before_residuals, 0.960);
+    EXPECT_NE(u.R.verdict_text.find("the catalog may not hold the mechanism"), std::string::npos) << u.R.verdict_text;
+}
+
+// The same name on residuals that are the lab noise alone (Ljung-Box fails,
+// the structured part below 1.7 %, no peak: what a right name leaves) keeps
+// its confidence; so does a structured misfit below the 1e-4 objective (a
+// model against its own output: integration-level residuals).
+TEST(Verdict, ANameThatLeavesNoiseKeepsItsConfidence) {
+    Named u;
+    u.check(false);
+    for (const auto& rs : u.R.residuals) {
+        EXPECT_FALSE(rs.white) << rs.channel;
+        EXPECT_LT(rs.structured, 0.017) << rs.channel;
+    }
+    EXPECT_DOUBLE_EQ(u.R.confidence, 0.960) << u.R.verdict_text;
+    EXPECT_TRUE(std::isnan(u.R.confidence_before_residuals));
+    Named tiny;
+    tiny.check(true, 1e-5);
+    EXPECT_DOUBLE_EQ(tiny.R.confidence, 0.960);
+}
+
 // The structured part leaves out what a sensor's offset and drift make:
 // exactly, to rounding (1e-12 of the RMS); and keeps a slow misfit whole.
 TEST(Verdict, TheStructuredPartIgnoresOffsetAndDrift) {
