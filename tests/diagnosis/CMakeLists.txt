@@ -23,3 +23,8 @@ neckval_add_test(test_effects_living test_effects_living.cpp LIBS neckval_diagno
 # neckval diagnose on a sparse digitised reference (about 40 s of CPU).
 add_test(NAME diagnosis.sparse_digitised_reference
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_diagnose_sparse.sh $<TARGET_FILE:neckval> ${PROJECT_SOURCE_DIR})
+# neckval diagnose on the measured NBDL 15 g runs, checked on held-out runs
+# and the 12 g case (about 80 s of CPU, two threads).
+add_test(NAME diagnosis.nbdl_measured_names_shear_compliance
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_diagnose_nbdl_measured.sh $<TARGET_FILE:neckval> ${PROJECT_SOURCE_DIR})
+set_tests_properties(diagnosis.nbdl_measured_names_shear_compliance PROPERTIES LABELS "diagnosis;slow" PROCESSORS 2 TIMEOUT 1800)
