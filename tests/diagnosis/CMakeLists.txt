@@ -2,7 +2,7 @@
 # with a drawn effect and lab noise, diagnosed blind (12 diagnoses).
 neckval_add_test(test_hidden_effects test_hidden_effects.cpp LIBS neckval_truth_trial)
 neckval_add_test(test_effects test_effects.cpp LIBS neckval_diagnose)
-neckval_add_test(test_stories test_stories.cpp LIBS neckval_diagnose)
+neckval_add_test(test_stories test_stories.cpp LIBS neckval_diagnose neckval_truth_trial)
 neckval_add_test(test_calibration test_calibration.cpp LIBS neckval_diagnose)
 # NBDL base_rotation hidden/absent on the independent truth (truth/nbdl_truth),
 # and the living-neck self-checks: four 10-body diagnoses, minutes on a loaded

@@ -2,9 +2,15 @@
 //
 // - VDT L7 (seed 000): Estep's ball-and-socket model misses the head's
 //   z response; the viscoelastic slip joint fixes it. Here the reference is
-//   the viscoelastic configuration's response (synthetic, 30 dB), the model
-//   diagnosed is the ball-and-socket one, and the diagnosis must name
-//   axial_compliance.
+//   the viscoelastic configuration's response from the INDEPENDENT truth
+//   (tests/common/truth/vdt_truth: hand-derived planar equations by their
+//   own RK4 at 10 us, not Simbody and not the effect catalog) with lab
+//   noise (truth/measure.h: AR(1) 25-35 dB, a drawn CFC the diagnosis is
+//   told, offset, drift, clock jitter), the model diagnosed is the
+//   ball-and-socket one, and the diagnosis must name axial_compliance.
+//   How the truth differs from what the effect builds: its solver and step,
+//   its equations in the torso's frame, the pulse entering as acceleration
+//   read from the CSV (bench/README.md, "VDT L7 truths").
 // - BioSID sim 1 against the sim 2 reference (seed 003): the linear,
 //   undamped model lacks dissipation and the stiffening at large angles.
 //   With damping free (from 0) in the recalibration, the diagnosis must not
@@ -16,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <random>
 
 #include <unistd.h>
 
@@ -23,6 +30,8 @@
 #include "diagnose/synthesize.h"
 #include "io/csv.h"
 #include "io/spec_io.h"
+#include "truth/measure.h"
+#include "truth/vdt_truth.h"
 
 namespace fs = std::filesystem;
 
@@ -55,18 +64,21 @@ TEST(Stories, VdtL7BallAndSocketNeedsAxialCompliance) {
     for (auto& c : cs.channels) c.compare = c.name == "head_accel_z";
     cs.diagnosis.structural_axial = "viscoelastic";
     cs.diagnosis.structural_free = {"NP.slip_k1", "NP.slip_c1"};
-    const fs::path dir = fs::temp_directory_path() / ("neckval_story_l7_" + std::to_string(::getpid()));
-    SynthesizeRequest rq{"none", {}, "viscoelastic", 11, 30, {}};
-    synthesizeCase(cs, rq, dir.string());
-    const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
-    fs::remove_all(dir);
-    const auto chans = channelsOf(ref);
+    const ModelSpec truthModel = cs.modelFor("viscoelastic");
+    const truth::VdtPulse pulse = truth::loadVdtPulse(cs);
+    const int every = static_cast<int>(std::lround(cs.sim.output_dt / 1e-5));
+    const truth::VdtTrace clean = truth::solveVdt(truthModel, pulse, {"none", "none", "none", {}, ""}, 1e-5, cs.sim.t_end, every);
+    std::mt19937_64 g(11);  // fixed: the same record every run
+    const truth::NoiseModel noise = truth::drawNoise("lab", g);
+    const truth::Reference ref = truth::measure(clean.t, {{"head_accel_z", clean.az}}, noise, g);
+    cs.scoring.cfc = noise.cfc;  // the diagnosis is told the record's filter, as for measured data
     DiagnoseOptions o;
     o.jobs = 2;
     o.windows = 0;
     o.quick = true;
     o.effects = {"axial_compliance", "time_offset", "added_head_mass", "stiffness_decay"};
-    const DiagnosisResult r = diagnose(cs, "ball_socket", ref.time(), chans, "synthetic viscoelastic", o);
+    const DiagnosisResult r = diagnose(cs, "ball_socket", ref.t, ref.channels, "independent truth, viscoelastic", o);
+    std::printf("  L7: %s at %.3f (CFC %d)\n", r.verdict.c_str(), r.confidence, noise.cfc);
     EXPECT_EQ(r.verdict, "axial_compliance") << r.verdict_text;
     EXPECT_GT(r.score_after.at(0).second, r.score_before.at(0).second);
     // The step table (page, terminal, diagnosis.json "steps") accounts for
