@@ -19,6 +19,7 @@
 #include "pipeline/run_case.h"
 
 #include "common/case_copy.h"
+#include "common/make_channel.h"
 
 #include <gtest/gtest.h>
 
@@ -37,15 +38,7 @@ namespace {
 
 const std::string kCase = std::string(NECKVAL_SOURCE_DIR) + "/cases/kang2018-twist";
 
-ChannelSpec channel(const std::string& q, const std::string& body, const std::string& joint, const std::string& comp) {
-    ChannelSpec c;
-    c.name = q + "." + comp;
-    c.quantity = q;
-    c.body = body;
-    c.joint = joint;
-    c.component = comp;
-    return c;
-}
+using testing::makeChannel;
 
 TEST(KangTwist, TurnAxisIsTheRestNeckLine) {
     const CaseSpec cs = loadCase(kCase);
@@ -116,10 +109,9 @@ TEST(KangTwist, SpineCutLeavesTheHaloOut) {
     const SimTK::State& s = integ.getState();
     sys.realize(s, SimTK::Stage::Acceleration);
     // The head stays where the halo holds it (constraint tolerance 1e-10).
-    ChannelSpec headMoved = channel("displacement_lab", "head", "", "resultant");
+    const ChannelSpec headMoved = makeChannel("displacement_lab", "head", "", "resultant");
     EXPECT_LT(model.calcChannel(s, headMoved), 1e-6);  // m
-    ChannelSpec cell = channel("section_force", "T1", "", "x");
-    cell.measure = "total";
+    ChannelSpec cell = makeChannel("section_force", "T1", "", "x");
     SimTK::Vec3 spine, all, element;
     for (int k = 0; k < 3; ++k) {
         cell.component = std::string(1, "xyz"[k]);
@@ -127,7 +119,7 @@ TEST(KangTwist, SpineCutLeavesTheHaloOut) {
         spine[k] = model.calcChannel(s, cell);
         cell.cut = "above_body";
         all[k] = model.calcChannel(s, cell);
-        element[k] = model.calcChannel(s, channel("element6_force", "", "C7T1", cell.component));
+        element[k] = model.calcChannel(s, makeChannel("element6_force", "", "C7T1", cell.component));
     }
     std::printf("at 60 ms: spine cut |F| %.6f N, C7-T1 element |F| %.6f N, halo and muscles %.1f N\n", spine.norm(),
                 element.norm(), (all - spine).norm());

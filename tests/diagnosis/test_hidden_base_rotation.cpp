@@ -119,6 +119,17 @@ TEST(HiddenBaseRotation, NotNamedWhenAbsent) {
     }
 }
 
+// What a sized hidden effect must give: the issue's 5 % RMS change, the
+// effect named top-1, its size (the factor, calcSizeError) within 10 %, and
+// a positive ISO 18571 gain.
+void expectNamedWithItsSize(const truth::TrialOutcome& o, const std::string& id) {
+    SCOPED_TRACE("truth: " + o.truth.dump());
+    EXPECT_GE(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
+    EXPECT_EQ(o.verdict, id);
+    EXPECT_LE(o.size_error, 0.1) << "the factor (calcSizeError)";
+    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
+}
+
 // upper_joint_nonlinear (issue 14 part 5, a compliant C0-C1 that stiffens at
 // the end of its range) on the same independent truth: nbdl_truth writes it
 // from the law's definition (C0-C1's k55 times the factor, and a moment
@@ -133,11 +144,7 @@ TEST(HiddenBaseRotation, NotNamedWhenAbsent) {
 TEST(HiddenLivingNeck, UpperJointNonlinearNamedWhenHidden) {
     const truth::TrialOutcome o = runIndependent("upper_joint_nonlinear", 302, "HiddenLivingNeck.UpperJointNonlinearNamedWhenHidden",
                                                  {"upper_joint_nonlinear", "upper_joint_compliance", "time_offset"});
-    SCOPED_TRACE("truth: " + o.truth.dump());
-    EXPECT_GE(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
-    EXPECT_EQ(o.verdict, "upper_joint_nonlinear");
-    EXPECT_LE(o.size_error, 0.1) << "the factor (calcSizeError)";
-    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
+    expectNamedWithItsSize(o, "upper_joint_nonlinear");
 }
 
 // shear_compliance (issue 14: the anterior shear compliance the head-lag
@@ -153,11 +160,7 @@ TEST(HiddenLivingNeck, ShearComplianceNamedWhenHidden) {
     const truth::TrialOutcome o =
         runIndependent("shear_compliance", 303, "HiddenLivingNeck.ShearComplianceNamedWhenHidden",
                        {"shear_compliance", "upper_joint_compliance", "upper_joint_nonlinear", "time_offset"});
-    SCOPED_TRACE("truth: " + o.truth.dump());
-    EXPECT_GE(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
-    EXPECT_EQ(o.verdict, "shear_compliance");
-    EXPECT_LE(o.size_error, 0.1) << "the factor (calcSizeError)";
-    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
+    expectNamedWithItsSize(o, "shear_compliance");
 }
 
 // t1_motion (issue 14 part 5: the measured T1 z translation and rotation

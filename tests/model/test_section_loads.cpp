@@ -13,6 +13,7 @@
 // forms: the weld's and the pin's reaction is the force and moment on the
 // child at its M frame origin, ground axes.
 // Project headers first: glibc <signal.h> defines the macro si_value.
+#include "common/make_channel.h"
 #include "io/spec_io.h"
 #include "model/builder.h"
 #include "model/drive.h"
@@ -56,25 +57,14 @@ gravity = )" +
            "p_child = " + q("[0, 0, 0]", "m") + (head_pin ? "q0 = " + q("0", "rad") : std::string());
 }
 
-ChannelSpec channel(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
-                    const std::string& measure = "total", const std::string& cut = "below_body") {
-    ChannelSpec ch;
-    ch.name = quantity + "_" + c;
-    ch.quantity = quantity;
-    ch.body = body;
-    ch.joint = joint;
-    ch.component = c;
-    ch.measure = quantity.rfind("section_", 0) == 0 ? measure : "";
-    ch.cut = quantity.rfind("section_", 0) == 0 ? cut : "";
-    return ch;
-}
+using testing::makeChannel;
 
 struct Loads {
     std::unique_ptr<SimbodyModel> m;
     SimTK::State s;
     double get(const std::string& quantity, const std::string& body, const std::string& joint, const std::string& c,
                const std::string& measure = "total", const std::string& cut = "below_body") const {
-        return m->calcChannel(s, channel(quantity, body, joint, c, measure, cut));
+        return m->calcChannel(s, makeChannel(quantity, body, joint, c, measure, cut));
     }
 };
 
@@ -163,9 +153,9 @@ TEST(SectionLoads, HeadReleasedOnAFreePinIsNewtonsSecondLaw) {
 TEST(SectionLoads, PreparedChannelsReadWhatCalcChannelDoes) {
     const Loads l = makeLoads(true, 0.0);
     {
-        const std::vector<ChannelSpec> chs = {channel("section_force", "head", "", "y"),
-                                              channel("mobilizer_reaction_force", "", "H", "y"),
-                                              channel("section_moment", "neck", "", "z", "zeroed")};
+        const std::vector<ChannelSpec> chs = {makeChannel("section_force", "head", "", "y"),
+                                              makeChannel("mobilizer_reaction_force", "", "H", "y"),
+                                              makeChannel("section_moment", "neck", "", "z", "zeroed")};
         l.m->prepareChannels(chs);
     }
     EXPECT_EQ(l.m->calcPreparedChannel(l.s, 0), l.get("section_force", "head", "", "y"));
