@@ -1191,7 +1191,7 @@ nlohmann::json toJson(const DiagnosisResult& r, const CaseSpec& cs) {
     for (const auto* c : sorted) {
         json params = json::array();
         for (size_t i = 0; i < c->fit.x.size(); ++i)
-            params.push_back({{"name", c->fit.names[i]}, {"value", num(c->fit.x[i])}, {"se", num(c->fit.se[i])}, {"ci95", {num(c->fit.x[i] - 1.96 * c->fit.se[i]), num(c->fit.x[i] + 1.96 * c->fit.se[i])}}, {"unit", c->fit.units[i]}, {"meaning", i < c->fit.meanings.size() ? c->fit.meanings[i] : std::string()}, {"at_bound", i < c->fit.at_bound.size() && c->fit.at_bound[i]}});
+            params.push_back({{"name", c->fit.names[i]}, {"value", num(c->fit.x[i])}, {"se", num(c->fit.se[i])}, {"ci95", {num(c->fit.ci95(i)[0]), num(c->fit.ci95(i)[1])}}, {"ci95_at_bound", c->fit.ci95Clipped(i)}, {"unit", c->fit.units[i]}, {"meaning", i < c->fit.meanings.size() ? c->fit.meanings[i] : std::string()}, {"at_bound", i < c->fit.at_bound.size() && c->fit.at_bound[i]}});
         cands.push_back({{"id", c->id}, {"title", c->title}, {"cause", c->cause}, {"k", c->k}, {"objective", num(c->fit.best.objective)}, {"ok", c->fit.best.ok}, {"minus2logL", num(c->m2logL)}, {"aicc", num(c->aicc)}, {"bic", num(c->bic)}, {"delta_bic_vs_recalibrate", num(c->d_bic)}, {"delta_aicc_vs_recalibrate", num(c->d_aicc)}, {"bic_weight", num(c->weight)}, {"change_vs_recalibrate", num(c->change_vs_recalibrate)}, {"evaluations", c->fit.evaluations}, {"parameters", params}});
     }
     j["ranked_models"] = cands;

@@ -30,6 +30,14 @@ std::string orNan(const nlohmann::json& v, const char* spec, double factor = 1) 
     return fmt::format(fmt::runtime(spec), v.is_null() ? NAN : factor * v.get<double>());
 }
 
+// A parameter's 95 % interval as printed; an end cut at the search bound
+// is marked, as it is a limit of the search and not of the estimate.
+std::string interval95(const nlohmann::json& p) {
+    std::string s = fmt::format("{:.4g} .. {:.4g}", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
+    if (p.value("ci95_at_bound", false)) s += " (cut at the search bound)";
+    return s;
+}
+
 // The best model's parameters as a user applies them: unit, meaning,
 // interval, warnings where the fit is not physical (a bound hit, an
 // interval through the no-effect value), how to apply it, and whether the
@@ -55,8 +63,7 @@ void writeApplyingSection(std::ostringstream& h, const nlohmann::json& j, const 
                                            "resolve it)";
             h << "<tr><td>" << esc(p["name"].get<std::string>()) << "</td><td>"
               << fmt::format("{:.4g}", p["value"].get<double>()) << "</td><td>"
-              << (p["se"].is_null() ? std::string("&ndash;")
-                                    : fmt::format("{:.4g} .. {:.4g}", p["ci95"][0].get<double>(), p["ci95"][1].get<double>()))
+              << (p["se"].is_null() ? std::string("&ndash;") : interval95(p))
               << "</td><td>" << esc(p["unit"].get<std::string>()) << "</td><td>" << esc(p.value("meaning", std::string()))
               << "</td><td" << (warn.empty() ? ">" : " class=\"warn\">") << esc(warn) << "</td></tr>\n";
         }
@@ -163,7 +170,7 @@ void writeDiagnosisPage(const DiagnosisResult& r, const CaseSpec& cs, const nloh
             if (p["value"].is_null()) continue;
             ps += fmt::format("{} = {:.4g}", p["name"].get<std::string>(), p["value"].get<double>());
             if (!p["se"].is_null())
-                ps += fmt::format(" ({:.4g} .. {:.4g})", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
+                ps += " (" + interval95(p) + ")";
             ps += " " + p["unit"].get<std::string>() + "<br>";
         }
         const bool isRec = c["id"] == "recalibrate";

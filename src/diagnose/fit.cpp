@@ -241,6 +241,21 @@ double nloptObjective(const std::vector<double>& u, std::vector<double>&, void* 
 
 }  // namespace
 
+std::array<double, 2> FitResult::ci95(size_t i) const {
+    if (i >= x.size() || i >= se.size() || !std::isfinite(se[i])) return {NAN, NAN};
+    double a = x[i] - 1.96 * se[i], b = x[i] + 1.96 * se[i];
+    if (i < lo.size() && i < hi.size()) {
+        a = std::max(a, std::min(lo[i], hi[i]));
+        b = std::min(b, std::max(lo[i], hi[i]));
+    }
+    return {a, b};
+}
+
+bool FitResult::ci95Clipped(size_t i) const {
+    if (i >= x.size() || i >= se.size() || !std::isfinite(se[i]) || i >= lo.size() || i >= hi.size()) return false;
+    return x[i] - 1.96 * se[i] < std::min(lo[i], hi[i]) || x[i] + 1.96 * se[i] > std::max(lo[i], hi[i]);
+}
+
 FitResult fit(const FitObjective& p, const FitOptions& o) {
     const size_t n = p.trial().size();
     FitResult r;
@@ -257,6 +272,8 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
         r.meanings.push_back(e.meaning);
     }
     r.at_bound.assign(n, false);
+    r.lo = p.fromUnit(std::vector<double>(n, 0.0));
+    r.hi = p.fromUnit(std::vector<double>(n, 1.0));
     if (n == 0) {
         r.best = p.evaluate({});
         r.evaluations = p.evaluations();

@@ -28,6 +28,7 @@
 // Limits: standard errors assume the residuals are Gaussian with the
 // effective sample size given (residual correlation inflates them).
 #pragma once
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -146,11 +147,19 @@ struct FitResult {
     std::vector<std::string> names, units;
     std::vector<std::string> meanings;  // what each parameter is (an effect's; a free parameter's targets)
     std::vector<bool> at_bound;         // the fit stopped within 0.5 % of a bound: the data want more
+    std::vector<double> lo, hi;         // each parameter's search bounds (own units)
     Evaluation best;
     int evaluations = 0;  // simulations
     bool converged = false;
     long integrator_evaluations = 0;  // derivative evaluations over the simulations
     double simulated_seconds = 0;
+
+    // The 95 % interval x +/- 1.96 se, cut at the search bounds: the fit
+    // never looked beyond them, so a value there is not an estimate (a
+    // muscle scale at its bound of 3 would otherwise print 3 .. 24).
+    // {NaN, NaN} without a standard error.
+    std::array<double, 2> ci95(size_t i) const;
+    bool ci95Clipped(size_t i) const;  // either end was cut at a bound
 };
 
 struct FitOptions {

@@ -2,9 +2,11 @@
 // (A printf's return value streamed into the page once wrote "BIC weight
 // 40.88" for 0.88 and "421.0 s" for 21.0 s.)
 #include "diagnose/diagnosis_page.h"
+#include "diagnose/fit.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +16,26 @@ namespace fs = std::filesystem;
 
 namespace neckval {
 namespace {
+
+// The printed 95 % interval stops at the search bounds: beyond them the
+// fit never looked. Muscle scale 2.95 in [0.3, 3.0] with se 0.4 (as the
+// NBDL fits leave it near its bound): x +/- 1.96 se is 2.166 .. 3.734.
+TEST(DiagnosisPage, IntervalStopsAtTheSearchBound) {
+    FitResult f;
+    f.x = {2.95, 0.5};
+    f.se = {0.4, 0.01};
+    f.lo = {0.3, 0.1};
+    f.hi = {3.0, 1.0};
+    EXPECT_NEAR(f.ci95(0)[0], 2.95 - 0.784, 1e-12);
+    EXPECT_DOUBLE_EQ(f.ci95(0)[1], 3.0);
+    EXPECT_TRUE(f.ci95Clipped(0));
+    EXPECT_NEAR(f.ci95(1)[0], 0.4804, 1e-12);  // inside: unchanged
+    EXPECT_NEAR(f.ci95(1)[1], 0.5196, 1e-12);
+    EXPECT_FALSE(f.ci95Clipped(1));
+    f.se[1] = NAN;  // no standard error: no interval
+    EXPECT_TRUE(std::isnan(f.ci95(1)[0]));
+    EXPECT_FALSE(f.ci95Clipped(1));
+}
 
 TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     DiagnosisResult r;
@@ -39,7 +61,8 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
           {"bic_weight", 0.88},
           {"change_vs_recalibrate", 0.0456},
           {"cause", "energy lost"},
-          {"parameters", nlohmann::json::array({{{"name", "ratio"}, {"value", 0.7}, {"se", 0.01}, {"ci95", {0.68, 0.72}}, {"unit", "1"}}})}}});
+          {"parameters", nlohmann::json::array({{{"name", "ratio"}, {"value", 0.7}, {"se", 0.01}, {"ci95", {0.68, 0.72}}, {"unit", "1"}},
+                                                {{"name", "scale"}, {"value", 2.95}, {"se", 0.4}, {"ci95", {2.166, 3.0}}, {"ci95_at_bound", true}, {"unit", "1"}}})}}});
     j["mimicked_by_recalibration"] = nlohmann::json::array({{{"effect", "time_offset"}, {"unexplained_fraction", 0.031}}});
     j["residuals"] = nlohmann::json::array();
     const fs::path dir = fs::temp_directory_path() / ("neckval_diagnosis_page_" + std::to_string(::getpid()));
@@ -53,6 +76,7 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     EXPECT_NE(page.find("<td>hn_moment</td><td>0.612</td><td>0.934</td><td>+0.322</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td><td>4.6</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("ratio = 0.7 (0.68 .. 0.72) 1<br>"), std::string::npos) << page;
+    EXPECT_NE(page.find("scale = 2.95 (2.166 .. 3 (cut at the search bound)) 1<br>"), std::string::npos) << page;
     EXPECT_NE(page.find("time_offset (3.1 % left); "), std::string::npos) << page;
 
     // A verdict a gate decided says which gate and what it set aside.
