@@ -156,7 +156,7 @@ struct FitResult {
 
     // The 95 % interval x +/- 1.96 se, cut at the search bounds: the fit
     // never looked beyond them, so a value there is not an estimate (a
-    // muscle scale at its bound of 3 would otherwise print 3 .. 24).
+    // scale searched in 0.3-3 would otherwise print e.g. -4.6 .. 10.6).
     // {NaN, NaN} without a standard error.
     std::array<double, 2> ci95(size_t i) const;
     bool ci95Clipped(size_t i) const;  // either end was cut at a bound
