@@ -82,10 +82,11 @@ std::vector<std::vector<double>> effectStarts(const FitProblem& p, const std::ve
 }  // namespace
 
 FitResult calibrate(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
-                    bool quick) {
+                    bool quick, const std::function<void(const std::string&)>& progress) {
     const auto freeParams = findFreeParams(cs, nominal);
     FitProblem p(cs, target, drive, {"", freeParams, {}, nominal});
     FitOptions fo;
+    fo.progress = progress;
     fo.global = true;
     fo.cma_iterations = quick ? 8 : 20;
     fo.polish_evals = quick ? 40 : 80;
@@ -227,7 +228,7 @@ ModelCandidate DiagnosisContext::fitRecalibration() const {
     ModelCandidate rec;
     rec.id = "recalibrate";
     rec.title = "free parameters refitted, structure unchanged";
-    rec.fit = calibrate(cs, T, drive, nominal, o.quick);
+    rec.fit = calibrate(cs, T, drive, nominal, o.quick, o.progress ? [this](const std::string& s) { say("  recalibration " + s); } : std::function<void(const std::string&)>());
     rec.k = static_cast<int>(freeParams.size());
     return rec;
 }

@@ -291,9 +291,10 @@ MimicCheck checkMimicry(const CaseSpec& cs, const FitTarget& target, const BaseD
                         const std::string& id, const std::vector<EffectParam>& params);
 
 // Step 2 alone: the case's free parameters fitted to the target (CMA-ES
-// from the nominal values, then BOBYQA).
+// from the nominal values, then BOBYQA); `progress` hears the search every
+// 10 simulations (the longest step of a diagnosis).
 FitResult calibrate(const CaseSpec& cs, const FitTarget& target, const BaseDrive& drive, const ModelSpec& nominal,
-                    bool quick);
+                    bool quick, const std::function<void(const std::string&)>& progress = {});
 
 DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const std::vector<double>& ref_t,
                          const std::vector<std::pair<std::string, std::vector<double>>>& ref_channels,

@@ -44,7 +44,11 @@ TEST(GatedConfidence, ARampTheGatesSetAsideKeepsItsWeightAgainstRecalibrate) {
     o.jobs = 1;
     o.quick = true;
     o.windows = 0;
+    std::vector<std::string> said;  // the recalibration, the longest step, reports its search
+    o.progress = [&](const std::string& m) { said.push_back(m); };
     const DiagnosisResult r = diagnose(cs, cs.default_variant, ref.t, ref.channels, "truth", o);
+    EXPECT_TRUE(std::any_of(said.begin(), said.end(),
+                            [](const std::string& m) { return m.rfind("  recalibration ", 0) == 0 && m.find(" simulations, best objective ") != std::string::npos; }));
     std::printf("damping_ramp factor %.2f from %.0f ms (RMS change %.1f %%) -> %s at %.3f, decided by %s against %s (%.3f)\n",
                 d.mechanism.param("factor"), d.mechanism.param("t0"), 100 * d.rms_change, r.verdict.c_str(), r.confidence,
                 r.decided_by.c_str(), r.set_aside.c_str(), r.set_aside_weight);
