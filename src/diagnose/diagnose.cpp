@@ -161,6 +161,8 @@ struct DiagnosisContext {
     const std::vector<FreeParamSpec>& freeParams;
     const DiagnoseOptions& o;
     void say(const std::string& s) const {
+        static std::mutex sayMu;  // steps side by side report from their own threads
+        std::lock_guard<std::mutex> l(sayMu);
         if (o.progress) o.progress(s);
     }
     // The steps (diagnose() calls them in this order).
@@ -1075,9 +1077,17 @@ DiagnosisResult diagnose(const CaseSpec& cs, const std::string& variant, const s
     if (!checks.empty())
         x.say("checking which of " + std::to_string(checks.size()) + " effects a recalibration can mimic");
     ModelCandidate rec;
+    std::mutex screenMu;
+    size_t screened = 0;
     parallelFor(1 + checks.size(), o.jobs, [&](size_t i) {
-        if (i == 0) rec = x.fitRecalibration();
-        else checks[i - 1] = checkMimicry(cs, R.target, drive, nominal, applicable[i - 1].first, applicable[i - 1].second);
+        if (i == 0) {
+            rec = x.fitRecalibration();
+            return;
+        }
+        checks[i - 1] = checkMimicry(cs, R.target, drive, nominal, applicable[i - 1].first, applicable[i - 1].second);
+        std::lock_guard<std::mutex> l(screenMu);  // the count
+        x.say("mimicry screen: " + applicable[i - 1].first + " checked (" + std::to_string(++screened) + "/" +
+              std::to_string(checks.size()) + ")");
     });
     auto before = runningCost();
     const Effects todo = x.keepDistinctEffects(applicable, checks, R);
