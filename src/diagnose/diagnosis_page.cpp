@@ -34,7 +34,7 @@ std::string orNan(const nlohmann::json& v, const char* spec, double factor = 1) 
 // is marked, as it is a limit of the search and not of the estimate.
 std::string interval95(const nlohmann::json& p) {
     std::string s = fmt::format("{:.4g} .. {:.4g}", p["ci95"][0].get<double>(), p["ci95"][1].get<double>());
-    if (p.value("ci95_at_bound", false)) s += " (cut at the search bound)";
+    if (p.value("ci95_at_bound", false)) s += ", cut at the search bound";
     return s;
 }
 

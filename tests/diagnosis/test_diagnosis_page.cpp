@@ -76,7 +76,7 @@ TEST(DiagnosisPage, PrintsTheResultsNumbers) {
     EXPECT_NE(page.find("<td>hn_moment</td><td>0.612</td><td>0.934</td><td>+0.322</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("<td>hysteresis</td><td>3</td><td>-12.3</td><td>nan</td><td>0.880</td><td>4.6</td>"), std::string::npos) << page;
     EXPECT_NE(page.find("ratio = 0.7 (0.68 .. 0.72) 1<br>"), std::string::npos) << page;
-    EXPECT_NE(page.find("scale = 2.95 (2.166 .. 3 (cut at the search bound)) 1<br>"), std::string::npos) << page;
+    EXPECT_NE(page.find("scale = 2.95 (2.166 .. 3, cut at the search bound) 1<br>"), std::string::npos) << page;
     EXPECT_NE(page.find("time_offset (3.1 % left); "), std::string::npos) << page;
 
     // A verdict a gate decided says which gate and what it set aside.
