@@ -107,11 +107,16 @@ TEST(NbdlIndependent, EffectFreeMatchesSimbody) {
 }
 
 // The truth's own equations: E(t) - E(0) = W_in - W_d (+ W_explicit for
-// A(t)). All three integrals are RK4 states, so the balance holds to the
+// A(t)) + W_m (active_muscles: the contractile elements' work on the
+// bodies, -int F_a dL/dt, an input). All the integrals are RK4 states, so the balance holds to the
 // integrator's error; band 1e-6 of the input work's peak (about 1.4 kJ: the
 // base brings the 6.3 kg head-neck to 17-18 m/s, the sled's speed change). Measured: 5e-12 of it
-// effect-free, 4e-9 with the decaying A (its kink at t0 inside a step); an
-// uncounted force or a sign error in a power shows at 1e-2 and more.
+// effect-free, 4e-9 with the decaying A (its kink at t0 inside a step),
+// 7e-11 with active muscles (bracing 0.1, reflex 0.8 at 40 ms: 8e-8 J of
+// 1107 J, the muscles' work reaching 55.8 J, which left out would leave a
+// 55.8 J residual: asserted above 1e3 x the residual, so the balance checks
+// the contractile work); an uncounted force or a sign error in a power
+// shows at 1e-2 and more.
 TEST(NbdlIndependent, EnergyBalance) {
     const CaseSpec& cs = nbdl();
     const ModelSpec m = cs.modelFor("baseline");
@@ -124,19 +129,41 @@ TEST(NbdlIndependent, EnergyBalance) {
                                        {"in_catalog", "base_rotation", "", {}, ""},
                                        {"in_catalog", "upper_joint_nonlinear", "", {{"factor", 0.3}, {"width", 8}, {"k_end", 300}}, ""},
                                        {"in_catalog", "shear_compliance", "", {{"factor", 0.3}}, ""},
-                                       {"in_catalog", "t1_motion", "", {}, ""}};
+                                       {"in_catalog", "t1_motion", "", {}, ""},
+                                       {"in_catalog", "active_muscles", "", {{"bracing", 0.1}, {"reflex", 0.8}, {"delay", 40}}, ""}};
     for (const auto& mech : ms) {
         const NbdlTrace tr = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, 50);
-        double worst = 0;
+        double worst = 0, worstNoMuscle = 0;
         const double scale = std::max(peakAbs(tr.work_in), 1.0);
-        for (size_t k = 0; k < tr.t.size(); ++k)
-            worst = std::max(worst, std::abs(tr.energy[k] - tr.energy[0] - tr.work_in[k] + tr.dissipated[k] - tr.work_explicit[k]));
-        std::printf("%-18s energy residual %.2e J; input work up to %.2f J, dissipated %.2f J, explicit %.3f J\n",
-                    mech.id.c_str(), worst, scale, tr.dissipated.back(), tr.work_explicit.back());
+        for (size_t k = 0; k < tr.t.size(); ++k) {
+            const double r = tr.energy[k] - tr.energy[0] - tr.work_in[k] + tr.dissipated[k] - tr.work_explicit[k];
+            worst = std::max(worst, std::abs(r - tr.work_muscle[k]));
+            worstNoMuscle = std::max(worstNoMuscle, std::abs(r));
+        }
+        std::printf(
+            "%-22s energy residual %.2e J; input work up to %.2f J, dissipated %.2f J, explicit %.3f J, muscle work "
+            "up to %.3f J (without it %.2e J)\n",
+            mech.id.c_str(), worst, scale, tr.dissipated.back(), tr.work_explicit.back(), peakAbs(tr.work_muscle),
+            worstNoMuscle);
         EXPECT_LT(worst, 1e-6 * scale) << mech.id;
         EXPECT_GT(tr.dissipated.back(), 0.01 * scale) << mech.id << ": the elements must dissipate";
+        // The balance must need the muscle work where there is some (else it checks nothing).
+        if (mech.id == "active_muscles") EXPECT_GT(worstNoMuscle, 1e3 * worst) << "the contractile work is not counted";
+        else EXPECT_EQ(peakAbs(tr.work_muscle), 0.0) << mech.id << ": no contractile element";
     }
 }
+
+// What a two-path comparison needs: the case's drive for Simbody, its
+// default variant's model and the truth's inputs, the four compared head
+// channels, and the effect-free truth to measure a mechanism's RMS change against.
+struct TwoPaths {
+    const CaseSpec& cs = nbdl();
+    const BaseDrive drive = loadDrive(cs);
+    const ModelSpec m = cs.modelFor(cs.default_variant);
+    const NbdlInputs in = loadNbdlInputs(cs);
+    const std::vector<std::string> compared = {"head_accel_x", "head_accel_z", "head_angaccel_y", "head_rot_y"};
+    const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+};
 
 // Same physics, two paths: the catalog's effect through Simbody against
 // this truth's definition at a fixed mid-range size. Bands 0.02 g on the
@@ -149,12 +176,7 @@ TEST(NbdlIndependent, EnergyBalance) {
 // follows the recombined cg (1 kg at +20 mm moves it 3.5 mm: at ~1600
 // rad/s^2 and ~30 rad/s about 0.6 g; band 1 g).
 TEST(NbdlIndependent, SameFormMechanismsAgreeWithTheCatalog) {
-    const CaseSpec& cs = nbdl();
-    const BaseDrive drive = loadDrive(cs);
-    const ModelSpec m = cs.modelFor(cs.default_variant);
-    const NbdlInputs in = loadNbdlInputs(cs);
-    const std::vector<std::string> compared = {"head_accel_x", "head_accel_z", "head_angaccel_y", "head_rot_y"};
-    const NbdlTrace nominal = solveNbdl(m, in, kNone, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
+    const TwoPaths P;
     const std::vector<Mechanism> ms = {
         {"in_catalog", "stiffness_decay", "", {{"t0", 60}, {"ratio", 0.4}, {"tau", 10}}, ""},
         {"in_catalog", "upper_joint_compliance", "", {{"factor", 0.3}}, ""},
@@ -167,19 +189,73 @@ TEST(NbdlIndependent, SameFormMechanismsAgreeWithTheCatalog) {
         {"in_catalog", "t1_motion", "", {}, ""},
     };
     for (const auto& mech : ms) {
-        const NbdlTrace a = solveNbdl(m, in, mech, 1e-5, cs.sim.t_end, outEvery(cs, 1e-5));
-        const Series b = simulateCatalogNbdl(cs, drive, mech);
+        const NbdlTrace a = solveNbdl(P.m, P.in, mech, 1e-5, P.cs.sim.t_end, outEvery(P.cs, 1e-5));
+        const Series b = simulateCatalogNbdl(P.cs, P.drive, mech);
         const double dAx = maxAbsDiff(a.ax, b.get("head_accel_x").values);
         const double dAz = maxAbsDiff(a.az, b.get("head_accel_z").values);
         const double dRot = maxAbsDiff(a.rot, b.get("head_rot_y").values);
         std::printf(
             "%-24s max |independent - catalog|: head_accel_x %.3f g, head_accel_z %.3f g, head_rot_y %.3f deg; "
             "RMS change %.1f %%\n",
-            mech.id.c_str(), dAx / kG, dAz / kG, dRot / kDeg, 100 * calcNbdlRmsChange(a, nominal, compared, 0.2));
+            mech.id.c_str(), dAx / kG, dAz / kG, dRot / kDeg, 100 * calcNbdlRmsChange(a, P.nominal, P.compared, 0.2));
         const double bandA = mech.id == "added_head_mass" ? 1 * kG : 0.02 * kG;
         EXPECT_LT(dAx, bandA) << mech.id;
         EXPECT_LT(dAz, bandA) << mech.id;
         EXPECT_LT(dRot, 0.05 * kDeg) << mech.id;
+    }
+}
+
+// active_muscles, two paths: the catalog's effect (model/muscle_hill
+// through Simbody: the activations z states of the force subsystem under
+// Rosenbrock-W's error control, a breakpoint at the reflex) against this
+// truth's contractile element written from its definition (equivalent
+// forms, own activation states in its RK4, the reflex step split inside
+// its step). Three settings: the self-check's (bracing 0.1, reflex 0.8,
+// delay 40 ms), a reflex below the bracing (0.5 -> 0.2 at 100 ms: the
+// deactivation branch) and a full reflex from rest at the published 62 ms
+// delay. Bands as the other same-form mechanisms (0.02 g on the head
+// accelerations, 0.05 deg on its rotation and on the head lag): what is
+// left is the two integrators' error (measured 2026-12-24: at most 0.0025
+// g, 0.0034 deg on head_rot_y, 0.0020 deg on head_lag, 0.002 N m on the
+// ~25 N m C0-C1 moment, for RMS changes of 25-47 %), far under the 5 % of
+// RMS a draw must change; a wrong branch of f_V, a swapped time constant
+// or a force-velocity on a wrong rate would show far above them. The truth
+// is converged there too (h against 2h, under 1 % of the bands).
+TEST(NbdlIndependent, ActiveMusclesAgreeWithTheCatalog) {
+    const TwoPaths P;
+    const std::vector<Mechanism> ms = {
+        {"in_catalog", "active_muscles", "", {{"bracing", 0.1}, {"reflex", 0.8}, {"delay", 40}}, ""},
+        {"in_catalog", "active_muscles", "", {{"bracing", 0.5}, {"reflex", 0.2}, {"delay", 100}}, ""},
+        {"in_catalog", "active_muscles", "", {{"bracing", 0.0}, {"reflex", 1.0}, {"delay", 62}}, ""},
+    };
+    for (const auto& mech : ms) {
+        auto t0 = std::chrono::steady_clock::now();
+        const NbdlTrace a = solveNbdl(P.m, P.in, mech, 1e-5, P.cs.sim.t_end, outEvery(P.cs, 1e-5));
+        const double tTruth = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const NbdlTrace coarse = solveNbdl(P.m, P.in, mech, 2e-5, P.cs.sim.t_end, outEvery(P.cs, 2e-5));
+        t0 = std::chrono::steady_clock::now();
+        const Series b = simulateCatalogNbdl(P.cs, P.drive, mech);
+        const double tSim = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double dAx = maxAbsDiff(a.ax, b.get("head_accel_x").values);
+        const double dAz = maxAbsDiff(a.az, b.get("head_accel_z").values);
+        const double dRot = maxAbsDiff(a.rot, b.get("head_rot_y").values);
+        const double dLag = maxAbsDiff(a.lag, b.get("head_lag").values);
+        const double dMy = maxAbsDiff(a.my, b.get("c0c1_moment_y").values);
+        std::printf(
+            "active_muscles bracing %.2f reflex %.2f delay %.0f ms: max |independent - catalog| head_accel_x %.4f g, "
+            "head_accel_z %.4f g, head_rot_y %.4f deg, head_lag %.4f deg, c0c1_moment_y %.4f N m (peak %.2f); RMS "
+            "change %.1f %%; wall truth %.1f s, Simbody %.1f s\n",
+            mech.param("bracing"), mech.param("reflex"), mech.param("delay"), dAx / kG, dAz / kG, dRot / kDeg,
+            dLag / kDeg, dMy, peakAbs(a.my), 100 * calcNbdlRmsChange(a, P.nominal, P.compared, 0.2), tTruth, tSim);
+        EXPECT_LT(dAx, 0.02 * kG) << mech.param("bracing");
+        EXPECT_LT(dAz, 0.02 * kG) << mech.param("bracing");
+        EXPECT_LT(dRot, 0.05 * kDeg) << mech.param("bracing");
+        EXPECT_LT(dLag, 0.05 * kDeg) << mech.param("bracing");
+        const double selfA = std::max(maxAbsDiff(a.ax, coarse.ax), maxAbsDiff(a.az, coarse.az));
+        const double selfRot = maxAbsDiff(a.rot, coarse.rot);
+        std::printf("  h vs 2h: head accelerations %.1e g, head_rot_y %.1e deg\n", selfA / kG, selfRot / kDeg);
+        EXPECT_LT(selfA, 0.01 * 0.02 * kG) << "RK4 not converged at h = 10 us";
+        EXPECT_LT(selfRot, 0.01 * 0.05 * kDeg) << "RK4 not converged at h = 10 us";
     }
 }
 

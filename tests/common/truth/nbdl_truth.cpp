@@ -63,6 +63,18 @@ struct Muscle {
     V2 po, pi;              // in the bodies' frames
     double area = 0, L0 = 0;
 };
+// The active_muscles mechanism: Hill's contractile element on every muscle
+// line, its constants (read from the model's [muscle_active] numbers) and
+// the excitation's timing; the equations are written in evaluate() and
+// below, not taken from model/muscle_hill.
+struct Hill {
+    double sigmaMax = 0, gamma = 0.45, vMax = 10, Af = 0.25, Flen = 1.8;  // Pa, 1, 1/s, 1, 1
+    double tauAct = 0.015, tauDeact = 0.05;                               // s
+    double bracing = 0, reflex = 0, onset = 0, delay = 0;                 // 1, 1, s, s
+    double reflexTime() const { return onset + delay; }
+    // The neural excitation: bracing before the reflex, the reflex level from onset + delay on, in [0, 1].
+    double excitation(double t) const { return std::clamp(t < reflexTime() ? bracing : reflex, 0.0, 1.0); }
+};
 
 struct Setup {
     std::string id;
@@ -77,6 +89,11 @@ struct Setup {
     int upper = -1;  // index of the head's element (C0C1)
     int c7t1 = -1;
     int nState = 0;
+    // Indices in the state: the work integrals (base input, dissipation,
+    // explicit dU/dt, contractile work) and the first muscle activation.
+    int iWin = -1, iWd = -1, iWx = -1, iWm = -1, iAct = -1;
+    bool active = false;  // active_muscles
+    Hill hill;
     bool baseRot = false;
     bool baseLift = false;  // t1_motion: the base also moves along lab z
     // Mechanism sizes (SI).
@@ -143,7 +160,6 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
     }
     for (auto& B : S.bodies)
         if (B.moving) B.slot = S.nState, S.nState += 6;
-    S.nState += 3;  // W_in, W_d, W_explicit
     S.head = indexOf(S, "head");
     S.t1 = indexOf(S, "T1");
     S.headCg = S.bodies[S.head].ps[0].d;
@@ -168,7 +184,9 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
     S.muscleA = scalarOf(m, "muscle.a", 0.7);
     S.cap = scalarOf(m, "muscle.cap_fraction", 0.95);
     if (m.params.count("muscle.active.enabled") && scalarOf(m, "muscle.active.enabled") > 0.5)
-        throw std::invalid_argument("nbdl truth: active muscles are not derived here (passive baseline only)");
+        throw std::invalid_argument(
+            "nbdl truth: the model's own [muscle_active] is not read as switched on (the passive baseline; the "
+            "mechanism active_muscles switches them on)");
     for (const auto& ms : m.muscles) {
         Muscle mu;
         mu.o = indexOf(S, ms.origin_body);
@@ -219,6 +237,31 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
     } else if (id == "t1_motion") {
         S.baseRot = true;
         S.baseLift = true;
+    } else if (id == "active_muscles") {
+        // A volunteer's muscles contract (issue 14): on every muscle line,
+        // beside its passive tension, a contractile tension
+        //   F_a = a f_L(L / L0) f_V(v) sigma_max area
+        // (Hill-type, rigid tendon, no pennation; L_opt = L0, the line's
+        // length at the rest pose), a the muscle's activation, an ODE state
+        // driven by the excitation u(t) = bracing before onset + delay and
+        // the reflex level after. The constants are the model's
+        // [muscle_active] numbers (Thelen 2003's shape factors and time
+        // constants, Rajagopal 2016's sigma_max, the pulse onset); the
+        // bracing, reflex level and delay are the mechanism's.
+        if (S.muscles.empty()) throw std::invalid_argument("nbdl truth: active_muscles needs muscles");
+        S.active = true;
+        auto act = [&](const char* k) { return scalarOf(m, std::string("muscle.active.") + k); };
+        S.hill.sigmaMax = act("sigma_max");
+        S.hill.gamma = act("gamma");
+        S.hill.vMax = act("v_max");
+        S.hill.Af = act("Af");
+        S.hill.Flen = act("Flen");
+        S.hill.tauAct = act("tau_act");
+        S.hill.tauDeact = act("tau_deact");
+        S.hill.onset = act("onset");
+        S.hill.bracing = mech.param("bracing");
+        S.hill.reflex = mech.param("reflex");
+        S.hill.delay = mech.param("delay") * 1e-3;
     } else if (id == "coulomb_friction") {
         S.friction = mech.param("moment");
     } else if (id == "chin_contact") {
@@ -233,7 +276,33 @@ Setup makeSetup(const ModelSpec& m, const Mechanism& mech) {
     } else if (id != "none" && id != "stiffness_decay" && id != "time_offset" && id != "gravity_offset") {
         throw std::invalid_argument("unknown NBDL truth mechanism '" + id + "'");
     }
+    if (S.active) S.iAct = S.nState, S.nState += static_cast<int>(S.muscles.size());
+    S.iWin = S.nState, S.iWd = S.nState + 1, S.iWx = S.nState + 2, S.iWm = S.nState + 3;
+    S.nState += 4;
     return S;
+}
+
+// Hill's contractile element, written from its definitions.
+// Force-length: the Gaussian of Thelen (2003) on l = L / L_opt.
+double hillForceLength(const Hill& h, double l) { return std::exp(-(l - 1) * (l - 1) / h.gamma); }
+// Force-velocity on the normalised lengthening rate v (dL/dt over the
+// activation-scaled maximum speed (0.25 + 0.75 a) v_max L_opt, Thelen 2003).
+// Shortening (s = -v >= 0): Hill's hyperbola in its classic form
+// (f + Af)(s + Af) = Af (1 + Af), i.e. (F + a)(V + b) = (F0 + a) b with
+// a / F0 = b / V_max = Af: f(0) = 1, f = 0 at the maximum speed s = 1 (no
+// force faster). Lengthening: Thelen's eq. 6 (v = (f - 1)(Flen - 1) /
+// (c (Flen - f)), c = 2 + 2 / Af) solved for f here as
+// f = Flen - (Flen - 1)^2 / (Flen - 1 + c v): f(0) = 1, f -> Flen.
+double hillForceVelocity(const Hill& h, double v) {
+    if (v <= 0) return std::max(0.0, h.Af * (1 + h.Af) / (-v + h.Af) - h.Af);
+    const double c = 2 + 2 / h.Af;
+    return h.Flen - (h.Flen - 1) * (h.Flen - 1) / (h.Flen - 1 + c * v);
+}
+// First-order activation and deactivation: the rise toward a larger
+// excitation with tau_act, the fall toward a smaller one with tau_deact,
+// written as the sum of the two rectified parts (continuous in u - a).
+double hillActivationRate(const Hill& h, double u, double a) {
+    return std::max(u - a, 0.0) / h.tauAct + std::min(u - a, 0.0) / h.tauDeact;
 }
 
 double muscleStress(const Setup& S, double e) {
@@ -278,7 +347,8 @@ void baseMotion(const Inputs& I, double t, double& xb, double& vb, double& zb, d
     wb = I.rot ? I.in->rotation.vel(t) : 0.0;
 }
 
-void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double* dy, Outputs* out) {
+// excite: the excitation u on this (sub)step (active_muscles; piecewise constant in t).
+void evaluate(const Setup& S, const Inputs& I, double t, double excite, const double* y, double* dy, Outputs* out) {
     const size_t nb = S.bodies.size();
     std::vector<Kin> k(nb);
     double xb, vb, zb, vzb, thb, wb;
@@ -296,7 +366,7 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
     }
     std::vector<V2> F(nb);
     std::vector<double> M(nb, 0.0);
-    double Pin = 0, Pd = 0, U = 0, dUdt = 0;
+    double Pin = 0, Pd = 0, U = 0, dUdt = 0, Pm = 0;
     V2 fHead;
     // A force f at lab point p of body b.
     auto apply = [&](size_t b, V2 p, V2 f) {
@@ -381,14 +451,28 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
             U += 0.5 * S.chinK * over * over;
         }
     }
-    for (const auto& mu : S.muscles) {
-        const V2 ri = k[mu.i].o + rot(k[mu.i].th, mu.pi), ro = k[mu.o].o + rot(k[mu.o].th, mu.po);
+    for (size_t n = 0; n < S.muscles.size(); ++n) {
+        const Muscle& mu = S.muscles[n];
+        const V2 ei = rot(k[mu.i].th, mu.pi), eo = rot(k[mu.o].th, mu.po);
+        const V2 ri = k[mu.i].o + ei, ro = k[mu.o].o + eo;
         const V2 d = ri - ro;
         const double dy3 = mu.iy - mu.oy;
         const double L = std::sqrt(d.x * d.x + d.z * d.z + dy3 * dy3);
         const double e = L / mu.L0 - 1;
         U += mu.area * mu.L0 * muscleEnergyDensity(S, e);
-        const double T = mu.area * muscleStress(S, e);
+        double T = mu.area * muscleStress(S, e);
+        if (S.active) {
+            // The line's own lengthening rate from the absolute coordinates
+            // (the lateral offset is constant): dL/dt = d . (v_i - v_o) / L.
+            const V2 dd = (k[mu.i].v + k[mu.i].w * perp(ei)) - (k[mu.o].v + k[mu.o].w * perp(eo));
+            const double Ldot = dot(d, dd) / L;
+            const double a = y[S.iAct + static_cast<int>(n)];
+            const double v = Ldot / ((0.25 + 0.75 * a) * S.hill.vMax * mu.L0);
+            const double Fa = a * hillForceLength(S.hill, L / mu.L0) * hillForceVelocity(S.hill, v) * S.hill.sigmaMax * mu.area;
+            T += Fa;
+            Pm -= Fa * Ldot;  // the contractile element's work on the bodies: an input (positive while it shortens)
+            dy[S.iAct + static_cast<int>(n)] = hillActivationRate(S.hill, excite, a);
+        }
         if (T == 0) continue;
         const V2 f = (T / L) * d;  // the in-plane part of the tension along origin -> insertion
         apply(static_cast<size_t>(mu.i), ri, -1.0 * f);
@@ -421,9 +505,10 @@ void evaluate(const Setup& S, const Inputs& I, double t, const double* y, double
             out->alpha = al;
         }
     }
-    dy[S.nState - 3] = Pin;
-    dy[S.nState - 2] = Pd;
-    dy[S.nState - 1] = dUdt;
+    dy[S.iWin] = Pin;
+    dy[S.iWd] = Pd;
+    dy[S.iWx] = dUdt;
+    dy[S.iWm] = Pm;
     if (out) {
         out->energy = T + U;
         out->fHead = fHead;
@@ -437,6 +522,10 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
     std::vector<double> y(static_cast<size_t>(S.nState), 0.0);
     for (const auto& B : S.bodies)
         if (B.moving) y[B.slot] = B.o0.x, y[B.slot + 1] = B.o0.z, y[B.slot + 2] = B.th0;
+    // Every activation starts at the bracing excitation (its steady state before the reflex).
+    if (S.active)
+        for (size_t n = 0; n < S.muscles.size(); ++n) y[S.iAct + static_cast<int>(n)] = S.hill.excitation(-1.0);
+    auto excitation = [&](double t) { return S.active ? S.hill.excitation(t) : 0.0; };
     const Body& H = S.bodies[S.head];
     const Body& T1 = S.bodies[S.t1];
     const V2 cg0 = H.o0 + rot(H.th0, S.headCg) - T1.o0;
@@ -445,7 +534,7 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
     std::vector<double> dy(y.size());
     auto record = [&](double t) {
         Outputs o;
-        evaluate(S, I, t, y.data(), dy.data(), &o);
+        evaluate(S, I, t, excitation(t), y.data(), dy.data(), &o);
         const double th = y[H.slot + 2];
         const V2 oh{y[H.slot], y[H.slot + 1]};
         double xb, vb, zb, vzb, thb, wb;
@@ -472,25 +561,37 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
         tr.flexion_peak.resize(o.phi.size(), -1e9);
         for (size_t n = 0; n < o.phi.size(); ++n) tr.flexion_peak[n] = std::max(tr.flexion_peak[n], o.phi[n]);
         tr.energy.push_back(o.energy);
-        tr.work_in.push_back(y[S.nState - 3]);
-        tr.dissipated.push_back(y[S.nState - 2]);
-        tr.work_explicit.push_back(y[S.nState - 1]);
+        tr.work_in.push_back(y[S.iWin]);
+        tr.dissipated.push_back(y[S.iWd]);
+        tr.work_explicit.push_back(y[S.iWx]);
+        tr.work_muscle.push_back(y[S.iWm]);
     };
     record(0);
     const int n = static_cast<int>(std::lround(tEnd / h));
     const size_t N = y.size();
     std::vector<double> k1(N), k2(N), k3(N), k4(N), tmp(N);
+    // One classic RK4 step from t by dt, the excitation held at u (it is
+    // piecewise constant: the step that holds the reflex time is split there).
+    auto step = [&](double t, double dt, double u) {
+        evaluate(S, I, t, u, y.data(), k1.data(), nullptr);
+        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + 0.5 * dt * k1[i];
+        evaluate(S, I, t + 0.5 * dt, u, tmp.data(), k2.data(), nullptr);
+        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + 0.5 * dt * k2[i];
+        evaluate(S, I, t + 0.5 * dt, u, tmp.data(), k3.data(), nullptr);
+        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + dt * k3[i];
+        evaluate(S, I, t + dt, u, tmp.data(), k4.data(), nullptr);
+        for (size_t i = 0; i < N; ++i) y[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+    };
+    const double tReflex = S.active ? S.hill.reflexTime() : -1.0;
     for (int s = 0; s < n; ++s) {
-        const double t = s * h;
-        evaluate(S, I, t, y.data(), k1.data(), nullptr);
-        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + 0.5 * h * k1[i];
-        evaluate(S, I, t + 0.5 * h, tmp.data(), k2.data(), nullptr);
-        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + 0.5 * h * k2[i];
-        evaluate(S, I, t + 0.5 * h, tmp.data(), k3.data(), nullptr);
-        for (size_t i = 0; i < N; ++i) tmp[i] = y[i] + h * k3[i];
-        evaluate(S, I, t + h, tmp.data(), k4.data(), nullptr);
-        for (size_t i = 0; i < N; ++i) y[i] += h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
-        if ((s + 1) % outEvery == 0) record((s + 1) * h);
+        const double t = s * h, t1 = (s + 1) * h;
+        if (tReflex > t + 1e-12 && tReflex < t1 - 1e-12) {
+            step(t, tReflex - t, excitation(0.5 * (t + tReflex)));
+            step(tReflex, t1 - tReflex, excitation(0.5 * (tReflex + t1)));
+        } else {
+            step(t, h, excitation(t + 0.5 * h));
+        }
+        if ((s + 1) % outEvery == 0) record(t1);
     }
     return tr;
 }
@@ -543,6 +644,14 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const NbdlTra
     } else if (id == "t1_motion") {
         d = "the base (T2 with T1) lifted along lab z by the measured mean T1 z acceleration (the case's "
             "[[input.extra]] translation file, integrated here) and pitched about T1's rest origin as base_rotation";
+    } else if (id == "active_muscles") {
+        // The catalog's bounds (bracing 0-0.6, reflex 0-1, delay 0-120 ms).
+        m.params = {{"bracing", uni(g, 0, 0.6)}, {"reflex", uni(g, 0, 1)}, {"delay", uni(g, 0, 120)}};
+        d = "Hill contractile elements on the 30 muscle lines (the model's [muscle_active] constants, the equations "
+            "written here: Hill's hyperbola in its classic form for shortening, Thelen's lengthening branch solved for "
+            "the force, the force-velocity on each line's lengthening rate from the absolute coordinates), one "
+            "activation ODE state per muscle in this RK4 (the rectified-sum form), the step at the reflex time split "
+            "there; excitation bracing before the pulse onset plus the delay, the reflex level after";
     } else if (id == "scales") {
         m.kind = "parameter_only";
         m.expected = "recalibrate";

@@ -42,10 +42,26 @@
 // rest pose), sigma = k e / (1 - e / a) for 0 < e <= e_c = cap a, its
 // tangent beyond, 0 in compression; energy area L0 int sigma de =
 // area L0 k (-a e - a^2 ln(1 - e / a)) (+ the tangent's part).
-// Energy: E = T + V_g + U_el; dE/dt = P_in - P_d + dU/dt|explicit, with
+// Active muscles (mechanism active_muscles, issue 14): beside the passive
+// tension, every line carries a Hill-type contractile tension
+// F_a = a f_L(L / L0) f_V(v) sigma_max area (rigid tendon, no pennation,
+// L_opt = L0), f_L = exp(-(l - 1)^2 / gamma), v = (dL/dt) / ((0.25 +
+// 0.75 a) v_max L0); f_V for shortening Hill's hyperbola (f + Af)(s + Af)
+// = Af (1 + Af) on s = -v (0 beyond s = 1), for lengthening f = Flen -
+// (Flen - 1)^2 / (Flen - 1 + (2 + 2/Af) v) (Thelen 2003's eq. 6 solved for
+// f). Each muscle's activation a is an RK4 state, da/dt = max(u - a, 0) /
+// tau_act + min(u - a, 0) / tau_deact, from a(0) = the bracing level;
+// the excitation u = bracing before t_r = onset + delay, the reflex level
+// from t_r on (clamped to [0, 1]). The constants (sigma_max, gamma, v_max,
+// Af, Flen, tau_act, tau_deact, onset) are the model's [muscle_active]
+// numbers; bracing, reflex and delay the mechanism's.
+// Energy: E = T + V_g + U_el; dE/dt = P_in - P_d + dU/dt|explicit + P_m, with
 // P_in = -sum (force on the base) . (velocity of its point) the work of
-// the prescribed base and P_d the elements' (and friction's) dissipation;
-// both integrals (and the explicit one, for A(t)) are extra RK4 states.
+// the prescribed base, P_d the elements' (and friction's) dissipation and
+// P_m = -sum F_a dL/dt the contractile elements' work on the bodies (an
+// input of the muscles' chemical energy, positive while they shorten under
+// tension, negative while they are stretched: not counted as dissipation);
+// the integrals (and the explicit one, for A(t)) are extra RK4 states.
 //
 // How this truth differs from the fitted model (Simbody 3-D, Bushing
 // mobilizers in joint coordinates, a Rosenbrock-W integrator with error
@@ -59,14 +75,27 @@
 // sums, not a recombined mass, centre and inertia, and the head sensor
 // stays at the head's own cg; upper_joint_nonlinear's end-range moment is
 // a moment between the absolute head and C1 on the element's flexion
-// angle (not a Simbody mobility force); each mechanism is written here from its
+// angle (not a Simbody mobility force); active_muscles: the contractile
+// equations written here, in forms equivalent to model/muscle_hill's but
+// not its code (the shortening branch as Hill's hyperbola (f + Af)(s + Af)
+// = Af (1 + Af), the lengthening branch solved from Thelen's v(f), the
+// activation rate as the sum of two rectified parts, not a branch on
+// u > a), the lengthening rate dL/dt = d . (v_i - v_o) / L of each line
+// from the absolute bodies' velocities (Simbody: station velocities in its
+// joint-coordinate tree), the activations RK4 states beside the bodies'
+// (Simbody: z states of its force subsystem under the Rosenbrock-W error
+// control), the excitation's step at the reflex time met by splitting the
+// RK4 step that holds it (Simbody: an integrator breakpoint); each mechanism is written here from its
 // physical definition; the out-of-catalog ones (dry friction at every
 // level, the chin meeting the chest, a flexion stop at one level) have no
 // catalog effect.
 // Limits: the bodies named `head` and `T1` (the model file's names) are
-// the head and the welded T1; passive muscles only (the baseline variant: [muscle_active]
-// off, the nominal initial geometry, no [[input.extra]] motion but the
-// t1_motion mechanism's own); the dry
+// the head and the welded T1; the model as the baseline variant has it
+// ([muscle_active] off: the contractile elements only through the
+// active_muscles mechanism, its constants read from that section; the
+// nominal initial geometry, not the gravity equilibrium, so a bracing
+// level loads the neck from t = 0, as the catalog's effect on the baseline
+// does; no [[input.extra]] motion but the t1_motion mechanism's own); the dry
 // friction is smoothed below 0.5 rad/s (tanh) so that RK4 sees a smooth
 // moment; the stop and the chin contact are linear elastic, the contact a
 // moment between the head and T1 (not a force at a chin point).
@@ -109,6 +138,7 @@ struct NbdlTrace {
     std::vector<double> flexion_peak;                        // per element (model order): max phi_y over the record [rad]
     std::vector<double> energy;                              // T + V_g + U_el [J]
     std::vector<double> work_in, dissipated, work_explicit;  // int P_in, int P_d, int dU/dt|explicit [J]
+    std::vector<double> work_muscle;                         // int P_m: the contractile elements' work on the bodies [J]
     // The case's compared channel `name` (SI), or throws.
     const std::vector<double>& channel(const std::string& name) const;
 };
