@@ -4,9 +4,10 @@ neckval_add_test(test_hidden_effects test_hidden_effects.cpp LIBS neckval_truth_
 neckval_add_test(test_effects test_effects.cpp LIBS neckval_diagnose)
 neckval_add_test(test_stories test_stories.cpp LIBS neckval_diagnose neckval_truth_trial)
 neckval_add_test(test_calibration test_calibration.cpp LIBS neckval_diagnose)
-# NBDL base_rotation hidden/absent on the independent truth (truth/nbdl_truth),
-# and the living-neck self-checks: four 10-body diagnoses, minutes on a loaded
-# 2-core machine (see the file); label slow: `ctest -LE slow` leaves it out.
+# NBDL base_rotation hidden/absent and the four living-neck effects hidden,
+# all on the independent truth (truth/nbdl_truth): six 10-body diagnoses,
+# minutes each on a loaded 2-core machine (see the file); label slow:
+# `ctest -LE slow` leaves it out.
 neckval_add_test(test_hidden_base_rotation test_hidden_base_rotation.cpp LIBS neckval_truth_trial
                  PROPERTIES LABELS slow TIMEOUT 1800)
 neckval_add_test(test_diagnosis_page test_diagnosis_page.cpp LIBS neckval_diagnose)

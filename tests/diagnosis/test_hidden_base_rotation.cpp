@@ -22,6 +22,10 @@
 //    parameters (joint and muscle stiffness scales) back near the truth
 //    (1, the model as given) within 10 %;
 //  - effect-free: base_rotation must NOT be named; the verdict must be none.
+// The living-neck effects of issue 14 (upper_joint_nonlinear,
+// shear_compliance, t1_motion, active_muscles) are checked below on the
+// same independent truth, each written there from its definition; none of
+// this file's truths is made by the catalog's own effect code any more.
 // Seed: NECKVAL_TRUTH_SEED (default 94718, as TruthDraws); each test prints
 // the command that reruns it.
 // Cost: quick budget, no windows, 2 jobs (the verdict does not depend on
@@ -30,21 +34,13 @@
 // leaves it out.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 
-#include <unistd.h>
-
-#include "diagnose/diagnose.h"
-#include "diagnose/synthesize.h"
-#include "io/csv.h"
+#include "diagnose/effects.h"
 #include "io/spec_io.h"
 #include "truth/trial.h"
-
-namespace fs = std::filesystem;
 
 namespace neckval {
 namespace {
@@ -183,89 +179,52 @@ TEST(HiddenLivingNeck, T1MotionNamedWhenHidden) {
     EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
 }
 
-// SELF-CHECK: truth made by the same effect code. active_muscles (issue 14
-// part 5) has no independent truth: truth/nbdl_truth.h models passive
-// muscles only (no excitation, no reflex), so this draw is made by
-// `neckval synthesize` (the catalog's own active_muscles edit through the
-// 10-body Simbody model and simulate(), 30 dB white noise, the case's filter):
-// the exact generator is among the candidates, and a pass says only that
-// the search finds its own effect, not that it would on real data.
-struct Blind {
-    DiagnosisResult r;
-    double rms_change = 0;
-};
-
-Blind diagnoseSelfSynthesis(const std::string& effect, unsigned long seed,
-                            const std::vector<std::pair<std::string, double>>& set,
-                            const std::vector<std::string>& effects) {
+// active_muscles (issue 14 part 5: braced muscles that contract by reflex
+// after a delay) on the same independent truth. How this truth differs:
+// nbdl_truth writes the Hill contractile element from its definition, not
+// model/muscle_hill's code (the model's [muscle_active] constants; Hill's
+// hyperbola (f + Af)(s + Af) = Af (1 + Af) for shortening, Thelen's
+// lengthening branch solved for the force, each line's lengthening rate
+// from the absolute bodies' velocities, the 30 activations RK4 states in
+// the rectified-sum form, the reflex step split inside the fixed step)
+// beside the planar absolute-coordinate reduction and its RK4 (Simbody:
+// joint coordinates, z states under Rosenbrock-W); checked against the
+// catalog's effect through Simbody in tests/sim/test_nbdl_independent.
+// Bracing, reflex level and delay drawn over the catalog's bounds (0-0.6,
+// 0-1, 0-120 ms) until they change the compared channels by 5 %; lab
+// noise; against the rivals that also soften, stiffen or delay the head's
+// response (a softer C0-C1, a decaying stiffness, a time shift). Named
+// top-1; the reflex level (the size the reflex adds, calcSizeError
+// against 0, its vanishing value) within 10 %, the issue's size bound; a
+// positive gain. Bracing and delay printed, not asserted (the bracing
+// acts from t = 0 as a stiffer neck, the delay only through the reflex).
+// Measured (seed 94718, 2026-12-24, 295 s wall, 178 s CPU): hidden bracing
+// 0.0757, reflex 0.368, delay 56.1 ms (RMS change 15.0 %, 34.2 dB AR(1)
+// 4.5 ms, CFC 180); named active_muscles (confidence 0.879), bracing
+// 0.0741, reflex 0.386 (size error 0.050), delay 56.4 ms, ISO 18571 8.229
+// -> 8.781. Checked to fail: with the contractile elements left out of the
+// truth (the same draw, no active force) the verdict is `none` (0.994) and
+// all four assertions fail. It replaces the self-check on the catalog's
+// own synthesis (LivingNeckSelfCheck.ActiveMusclesNamedOnTheirOwnSynthesis,
+// reflex 0.753 for 0.8 there).
+TEST(HiddenLivingNeck, ActiveMusclesNamedWhenHidden) {
+    const truth::TrialOutcome o =
+        runIndependent("active_muscles", 305, "HiddenLivingNeck.ActiveMusclesNamedWhenHidden",
+                       {"active_muscles", "upper_joint_compliance", "stiffness_decay", "time_offset"});
+    SCOPED_TRACE("truth: " + o.truth.dump());
+    EXPECT_GE(o.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
+    EXPECT_EQ(o.verdict, "active_muscles");
     const CaseSpec& cs = nbdl();
-    const fs::path dir = fs::temp_directory_path() / ("neckval_living_selfcheck_" + effect + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    SynthesizeRequest rq{effect, set, cs.default_variant, seed, 30, {}};
-    Blind b;
-    b.rms_change = synthesizeCase(cs, rq, dir.string()).rms_change;
-    // Blind: only the synthetic case folder goes to the diagnosis.
-    const CaseSpec sc = loadCase(dir.string());
-    const CsvTable ref = readCsv((dir / "reference" / "synthetic.csv").string());
-    std::vector<std::pair<std::string, std::vector<double>>> chans;
-    for (const auto& c : ref.columns) chans.push_back({c.name, c.values});
-    DiagnoseOptions o;
-    o.jobs = 2;
-    o.windows = 0;
-    o.quick = true;
-    o.effects = effects;
-    const auto t0 = std::chrono::steady_clock::now();
-    b.r = diagnose(sc, sc.default_variant, ref.time(), chans, "synthetic", o);
-    fs::remove_all(dir);
-    std::printf("  self-check: %s synthesized by its own effect code (response RMS change %.1f %%): %s [%.0f s, %d evaluations]\n",
-                effect.c_str(), b.rms_change * 100, b.r.verdict.c_str(),
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), b.r.evaluations);
-    for (const auto& c : b.r.candidates) {
-        std::printf("    %-36s J %.4g dBIC %.1f:", c.id.c_str(), c.fit.best.objective, c.d_bic);
-        for (size_t i = 0; i < c.fit.x.size(); ++i) std::printf(" %s=%.4g", c.fit.names[i].c_str(), c.fit.x[i]);
-        std::printf("\n");
-    }
-    return b;
-}
-
-// active_muscles hidden in its own synthesis, against the rivals that also
-// soften or delay the head's response: named top-1, its size parameter
-// within 10 % of the truth (calcSizeError), a positive gain. History (both
-// living-neck draws were self-checks then): disabled in the suite while one draw took 52 min at load
-// 16-19 on RK-Merson; with the case on rosenbrock-w and the diagnosis's
-// threads shared (issue 20) both took 356 s together at load 3-4
-// (2026-12-24: active_muscles 259 s, upper_joint_nonlinear 97 s), so they
-// run again, label slow like the rest of this file. Measured then:
-// active_muscles named top-1 (reflex 0.753 for 0.8 hidden; delay 67.3 ms
-// for 40, not asserted: not recovered); upper_joint_nonlinear named top-1
-// (stop 14: factor 0.296 for 0.3, width 7.7 for 8, k_end 407 for 300;
-// only the factor asserted). SELF-CHECK: truth made by the same effect
-// code (above).
-void expectNamed(const Blind& b, const std::string& effect, const std::string& size,
-                 const std::vector<std::pair<std::string, double>>& set) {
-    EXPECT_GT(b.rms_change, 0.05) << "the hidden effect changes the response by 5 % or more";
-    EXPECT_EQ(b.r.verdict, effect) << b.r.verdict_text;
-    const CaseSpec& cs = nbdl();
-    for (const auto& p : findEffectParams(effect, cs, cs.modelFor(cs.default_variant), nullptr))
-        for (const auto& c : b.r.candidates)
-            for (size_t k = 0; c.id == effect && k < c.fit.names.size(); ++k)
-                for (const auto& [n, v] : set)
-                    if (n == size && c.fit.names[k] == n && p.name == n) {
-                        EXPECT_LE(calcSizeError(p, c.fit.x[k], v), 0.1) << n << " fitted " << c.fit.x[k] << ", hidden " << v;
-                    }
-    double before = 0, after = 0;
-    for (size_t k = 0; k < b.r.score_before.size(); ++k) {
-        before += b.r.score_before[k].second;
-        after += b.r.score_after[k].second;
-    }
-    EXPECT_GT(after, before) << "ISO 18571 gain";
-}
-
-TEST(LivingNeckSelfCheck, ActiveMusclesNamedOnTheirOwnSynthesis) {
-    const std::vector<std::pair<std::string, double>> set = {{"bracing", 0.1}, {"reflex", 0.8}, {"delay", 40.0}};
-    const Blind b = diagnoseSelfSynthesis("active_muscles", 227, set,
-                                          {"active_muscles", "upper_joint_compliance", "stiffness_decay", "time_offset"});
-    expectNamed(b, "active_muscles", "reflex", set);
+    double hidden = NAN, fitted = NAN, err = NAN;
+    for (const auto& [n, v] : o.truth["parameters"].items())
+        if (n == "reflex") hidden = v.get<double>();
+    for (const auto& [n, v] : o.expected_fit)
+        if (n == "reflex") fitted = v;
+    for (const auto& p : findEffectParams("active_muscles", cs, cs.modelFor(cs.default_variant), nullptr))
+        if (p.name == "reflex") err = calcSizeError(p, fitted, hidden);
+    std::printf("  reflex fitted %.4g for %.4g hidden: size error %.3f\n", fitted, hidden, err);
+    EXPECT_LE(err, 0.1) << "the reflex level (calcSizeError), fitted " << fitted << " for " << hidden;
+    EXPECT_GT(o.score_after, o.score_before) << "ISO 18571 gain";
 }
 
 }  // namespace
