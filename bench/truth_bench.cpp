@@ -69,17 +69,25 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 // Twice the effect-free and parameter-only draws per cycle: the false-alarm
-// rate needs them.
+// rate needs them. NBDL's mechanisms added later (listNbdlLateMechanisms)
+// come after every kind: a seed's earlier draws keep their index.
 std::vector<std::string> defaultMechanisms(const std::string& caseName) {
-    std::vector<std::string> m;
+    std::vector<std::string> m, late;
+    const bool nbdl = caseName == "nbdl-15g";
     for (const char* k : {"in_catalog", "none", "parameter_only", "out_of_catalog"})
-        for (const auto& id : caseName == "vdt-b9"     ? listB9Mechanisms(k)
-                              : caseName == "vdt-l7"   ? listVdtMechanisms(k)
-                              : caseName == "nbdl-15g" ? listNbdlMechanisms(k)
-                                                       : listMechanisms(k)) {
+        for (const auto& id : caseName == "vdt-b9"   ? listB9Mechanisms(k)
+                              : caseName == "vdt-l7" ? listVdtMechanisms(k)
+                              : nbdl                 ? listNbdlMechanisms(k)
+                                                     : listMechanisms(k)) {
+            const auto& l = listNbdlLateMechanisms();
+            if (nbdl && std::find(l.begin(), l.end(), id) != l.end()) {
+                late.push_back(id);
+                continue;
+            }
             m.push_back(id);
             if (std::string(k) == "none" || std::string(k) == "parameter_only") m.push_back(id);
         }
+    m.insert(m.end(), late.begin(), late.end());
     return m;
 }
 

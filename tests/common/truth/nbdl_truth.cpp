@@ -845,7 +845,7 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
         {"none", {"none"}},
         {"in_catalog",
          {"stiffness_decay", "upper_joint_compliance", "added_head_mass", "time_offset", "gravity_offset", "base_rotation",
-          "upper_joint_nonlinear"}},
+          "upper_joint_nonlinear", "active_muscles"}},
         {"parameter_only", {"scales"}},
         // flexion_stop is not drawn: at one level of eight it changes the nine
         // channels by 2-5 % (the other levels take the motion; measured).
@@ -854,6 +854,11 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
     const auto it = m.find(kind);
     if (it == m.end()) throw std::invalid_argument("unknown truth kind '" + kind + "'");
     return it->second;
+}
+
+const std::vector<std::string>& listNbdlLateMechanisms() {
+    static const std::vector<std::string> late = {"active_muscles"};
+    return late;
 }
 
 NbdlTrace solveNbdl(const ModelSpec& model, const NbdlInputs& in, const Mechanism& mech, double h, double tEnd,

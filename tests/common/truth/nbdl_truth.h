@@ -145,6 +145,11 @@ struct NbdlTrace {
 
 // The mechanisms this generator knows for NBDL frontal, by kind.
 const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
+// Those of them added after the truth bench's draws were first numbered
+// (active_muscles): the bench's default list puts them after every kind,
+// so that a seed's draws 0-12 (one cycle of the 13 before) keep their
+// mechanism (bench/README.md reruns such indices).
+const std::vector<std::string>& listNbdlLateMechanisms();
 
 struct NbdlInputs {
     NbdlPulse slide;            // base x acceleration
