@@ -68,9 +68,9 @@ struct Muscle {
 // the excitation's timing; the equations are written in evaluate() and
 // below, not taken from model/muscle_hill.
 struct Hill {
-    double sigmaMax = 0, gamma = 0.45, vMax = 10, Af = 0.25, Flen = 1.8;  // Pa, 1, 1/s, 1, 1
-    double tauAct = 0.015, tauDeact = 0.05;                               // s
-    double bracing = 0, reflex = 0, onset = 0, delay = 0;                 // 1, 1, s, s
+    double sigmaMax = 0, gamma = 0, vMax = 0, Af = 0, Flen = 0;  // Pa, 1, 1/s, 1, 1 (all from the model)
+    double tauAct = 0, tauDeact = 0;                             // s (from the model)
+    double bracing = 0, reflex = 0, onset = 0, delay = 0;        // 1, 1, s (the model's onset), s
     double reflexTime() const { return onset + delay; }
     // The neural excitation: bracing before the reflex, the reflex level from onset + delay on, in [0, 1].
     double excitation(double t) const { return std::clamp(t < reflexTime() ? bracing : reflex, 0.0, 1.0); }
@@ -524,7 +524,7 @@ NbdlTrace solve(const Setup& S, const NbdlInputs& in, double h, double tEnd, int
         if (B.moving) y[B.slot] = B.o0.x, y[B.slot + 1] = B.o0.z, y[B.slot + 2] = B.th0;
     // Every activation starts at the bracing excitation (its steady state before the reflex).
     if (S.active)
-        for (size_t n = 0; n < S.muscles.size(); ++n) y[S.iAct + static_cast<int>(n)] = S.hill.excitation(-1.0);
+        for (size_t n = 0; n < S.muscles.size(); ++n) y[S.iAct + static_cast<int>(n)] = std::clamp(S.hill.bracing, 0.0, 1.0);
     auto excitation = [&](double t) { return S.active ? S.hill.excitation(t) : 0.0; };
     const Body& H = S.bodies[S.head];
     const Body& T1 = S.bodies[S.t1];
