@@ -44,3 +44,8 @@ target_compile_definitions(neckval_noise_gate_explore PRIVATE NECKVAL_SOURCE_DIR
 add_executable(neckval_nbdl_sensitivity nbdl_sensitivity.cpp)
 target_link_libraries(neckval_nbdl_sensitivity PRIVATE neckval_pipeline neckval_io neckval_warnings)
 target_compile_definitions(neckval_nbdl_sensitivity PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Issue 15: the objective's profile over an effect's onset for one dumped truth draw
+add_executable(neckval_onset_profile onset_profile.cpp)
+target_link_libraries(neckval_onset_profile PRIVATE neckval_truth_trial neckval_warnings)
+target_compile_definitions(neckval_onset_profile PRIVATE NECKVAL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

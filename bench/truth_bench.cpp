@@ -296,6 +296,8 @@ int main(int argc, char** argv) {
                 const auto num = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
                 line["score"] = {{"size_error", num(res[k].size_error)},
                                  {"onset_error_ms", num(res[k].onset_error_ms)},
+                                 {"onset_fit_ms", num(res[k].onset_fit_ms)},
+                                 {"onset_se_ms", num(res[k].onset_se_ms)},
                                  {"wrong_confident", res[k].wrong_confident},
                                  {"wrong_verdict_confident", res[k].wrong_verdict_confident}};
                 line["wall_seconds"] = res[k].wall_seconds;

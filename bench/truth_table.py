@@ -88,6 +88,12 @@ def rates(sub):
     right = [d for d in inc if d["verdict"]["id"] == d["expected"]]
     sizes = [d["score"]["size_error"] for d in right if d.get("score", {}).get("size_error") is not None]
     onsets = [d["score"]["onset_error_ms"] for d in right if d.get("score", {}).get("onset_error_ms") is not None]
+    # The onset's 95 % interval as the diagnosis states it (t0 +- 1.96 se,
+    # diagnosis.json's ci95; files from before 2026-12-24 23:00 lack it).
+    timed = [d for d in right if d.get("score", {}).get("onset_se_ms") is not None]
+    covered = sum(abs(d["score"]["onset_fit_ms"] - d["parameters"]["t0"]) <= 1.96 * d["score"]["onset_se_ms"]
+                  for d in timed)
+    resolved = [d for d in timed if 1.96 * d["score"]["onset_se_ms"] <= 5]
     free = [d for d in sub if d["kind"] in ("none", "parameter_only")]
     out = [d for d in sub if d["kind"] == "out_of_catalog"]
     conf = [d for d in sub if d["verdict"]["confidence"] >= 0.95]
@@ -100,6 +106,12 @@ def rates(sub):
         (" (median %s, worst %.3f)" % (med(sizes), max(sizes)) if sizes else ""),
         "of those, onset within 5 ms": rate(sum(e <= 5 for e in onsets), len(onsets)) +
         (" (worst %.1f ms)" % max(onsets) if onsets else ""),
+        "of those, the truth's onset inside the fit's 95 % interval": rate(covered, len(timed)),
+        "of those timed to +-5 ms (95 % interval), onset within 5 ms": rate(
+            sum(d["score"]["onset_error_ms"] <= 5 for d in resolved), len(resolved)) +
+        (" (of %d; the others' half-widths %.1f-%.1f ms)" % (
+            len(timed), min(1.96 * d["score"]["onset_se_ms"] for d in timed if d not in resolved),
+            max(1.96 * d["score"]["onset_se_ms"] for d in timed if d not in resolved)) if len(resolved) < len(timed) else ""),
         "effect-free + parameter-only, an effect named (<= 0.05)": rate(sum(named(d["verdict"]) for d in free), len(free)),
         "out-of-catalog, unexplained or nothing above 0.5 (>= 0.80)": rate(sum(d["verdict"]["right"] for d in out), len(out)),
         "wrong name at confidence >= 0.95 (<= 0.02)": rate(wrong, len(sub)),
@@ -148,7 +160,9 @@ def misses(sub):
             elif s.get("size_error") is not None and s["size_error"] > 0.1:
                 why.append("size error %.3f" % s["size_error"])
             if v["id"] == d["expected"] and s.get("onset_error_ms") is not None and s["onset_error_ms"] > 5:
-                why.append("onset %.1f ms off" % s["onset_error_ms"])
+                why.append("onset %.1f ms off" % s["onset_error_ms"] +
+                           (" (t0 %.1f, fitted %.1f +- %.1f)" % (d["parameters"]["t0"], s["onset_fit_ms"], 1.96 * s["onset_se_ms"])
+                            if s.get("onset_se_ms") is not None else ""))
         elif d["kind"] in ("none", "parameter_only") and named(v):
             why.append("an effect named")
         elif d["kind"] == "out_of_catalog" and not v["right"]:

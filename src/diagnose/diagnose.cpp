@@ -332,6 +332,22 @@ ModelCandidate DiagnosisContext::fitEffect(const std::string& id, const std::vec
         stageA.simulated_seconds += ph.simulatedSeconds();
     }
     ModelCandidate c = polishCandidate(id, p, bestX, (o.quick ? 30 : 50) + 25 * static_cast<int>(n));
+    if (const int ti = timeParamIndex(params); ti >= 0 && c.fit.best.ok) {
+        // The time's profile from the joint fit (walkProfile), then the joint
+        // polish again (short: the walk's point is near a minimum) for the
+        // standard errors. Issue 15, BioSID seed 26 draw 3 (a damping ramp
+        // of factor 8.74 ending at 165.3 ms, digitised): the joint polish
+        // stopped at 145.8 ms; the walk finds 161.0 ms with 3.3 % less misfit.
+        double f = c.fit.best.objective;
+        FitOptions fw;  // each pinned refit: short, from the walk's point
+        fw.polish_evals = (o.quick ? 12 : 20) + 8 * static_cast<int>(n - 1);
+        const std::vector<double> xw = walkProfile(p, freeParams.size() + static_cast<size_t>(ti), c.fit.x, f, fw);
+        if (f < c.fit.best.objective) c = polishCandidate(id, p, xw, (o.quick ? 15 : 25) + 10 * static_cast<int>(n));
+        // p counts every simulation of the polishes and the walk.
+        c.fit.evaluations = p.evaluations();
+        c.fit.integrator_evaluations = p.integratorEvaluations();
+        c.fit.simulated_seconds = p.simulatedSeconds();
+    }
     c.fit.evaluations += stageA.evaluations;
     c.fit.integrator_evaluations += stageA.integrator_evaluations;
     c.fit.simulated_seconds += stageA.simulated_seconds;

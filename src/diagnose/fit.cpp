@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <atomic>
 #include <cmath>
 
@@ -310,7 +311,14 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     d.p = &p;
     d.progress = &progress;
     progress.stage = "BOBYQA";
+    std::vector<double> unused;
     for (const auto& s : starts) {
+        // The start itself counts: BOBYQA moves a start that lies within its
+        // first step of a bound onto the bound or a step inside it, and never
+        // evaluates the start (issue 15: a damping ramp's factor at 0.93 of
+        // its log range, polished with a 0.1 step from a point of J 5.82e-4,
+        // came back at 6.02e-4).
+        nloptObjective(s, unused, &d);
         nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
         opt.set_lower_bounds(std::vector<double>(n, 0.0));
         opt.set_upper_bounds(std::vector<double>(n, 1.0));
@@ -340,7 +348,7 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     const size_t N = r.best.ok ? p.residualRows(r.best).size() : 0;
     Eigen::MatrixXd J(N, n);
     std::vector<double> dxdu(n);
-    bool jacOk = r.best.ok;
+    bool jacOk = r.best.ok && o.standard_errors;
     for (size_t i = 0; i < n && jacOk; ++i) {
         const double h = 1e-3;
         std::vector<double> up = u, um = u;
@@ -377,6 +385,62 @@ FitResult fit(const FitObjective& p, const FitOptions& o) {
     r.integrator_evaluations = p.integratorEvaluations();
     r.simulated_seconds = p.simulatedSeconds();
     return r;
+}
+
+PinnedObjective::PinnedObjective(const FitObjective& inner, size_t index, double value)
+    : inner_(inner), index_(index), value_(value), trial_(inner.trial()) {
+    if (index >= trial_.size()) throw std::invalid_argument("PinnedObjective: no parameter " + std::to_string(index));
+    if (index < trial_.free.size()) trial_.free.erase(trial_.free.begin() + static_cast<long>(index));
+    else trial_.effect_params.erase(trial_.effect_params.begin() + static_cast<long>(index - trial_.free.size()));
+}
+
+std::vector<double> PinnedObjective::full(const std::vector<double>& reduced) const {
+    std::vector<double> x = reduced;
+    x.insert(x.begin() + static_cast<long>(index_), value_);
+    return x;
+}
+
+std::vector<double> PinnedObjective::reduced(const std::vector<double>& full) const {
+    std::vector<double> x = full;
+    x.erase(x.begin() + static_cast<long>(index_));
+    return x;
+}
+
+std::vector<double> PinnedObjective::toUnit(const std::vector<double>& x) const { return reduced(inner_.toUnit(full(x))); }
+
+std::vector<double> PinnedObjective::fromUnit(const std::vector<double>& u) const {
+    std::vector<double> uf = u;
+    uf.insert(uf.begin() + static_cast<long>(index_), inner_.toUnit(full(std::vector<double>(u.size(), 0.0)))[index_]);
+    return reduced(inner_.fromUnit(uf));
+}
+
+std::vector<double> walkProfile(const FitObjective& p, size_t index, std::vector<double> x, double& f,
+                                const FitOptions& inner) {
+    FitOptions fo = inner;
+    fo.initial_step = std::min(inner.initial_step, 0.02);
+    fo.standard_errors = false;
+    fo.global = false;
+    for (double s : {0.08, 0.04, 0.02, 0.01}) {
+        for (int moves = 0; moves < 4; ++moves) {
+            bool moved = false;
+            for (double dir : {-1.0, 1.0}) {
+                std::vector<double> u = p.toUnit(x);
+                u[index] += dir * s;
+                if (u[index] < 0 || u[index] > 1) continue;
+                const PinnedObjective q(p, index, p.fromUnit(u)[index]);
+                fo.starts = {q.toUnit(q.reduced(x))};
+                const FitResult r = fit(q, fo);
+                if (r.best.ok && r.best.objective < f) {
+                    f = r.best.objective;
+                    x = q.full(r.x);
+                    moved = true;
+                    break;
+                }
+            }
+            if (!moved) break;
+        }
+    }
+    return x;
 }
 
 std::vector<double> FitProblem::residualRows(const Evaluation& e) const {

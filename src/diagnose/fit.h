@@ -160,11 +160,54 @@ struct FitOptions {
     std::vector<std::vector<double>> starts;  // in unit coordinates; empty: centre
     double n_eff_ratio = 1;                   // N_eff / N for the standard errors
     double initial_step = 0.1;                // BOBYQA's first step, unit coordinates
+    bool standard_errors = true;              // false: no Jacobian (2 n simulations fewer), se NaN
     // Called every `progress_every` simulations of the search with its stage,
     // the count so far and the best objective (long fits show progress).
     std::function<void(const std::string&)> progress;
     int progress_every = 10;
 };
 FitResult fit(const FitObjective& p, const FitOptions& o);
+
+// `inner` with its parameter `index` held at `value` (in its own units):
+// the other parameters, in inner's order, are the ones searched. A profile
+// over one parameter is fit() of this at each of its values.
+class PinnedObjective : public FitObjective {
+public:
+    PinnedObjective(const FitObjective& inner, size_t index, double value);
+    const TrialSpec& trial() const override { return trial_; }
+    Evaluation evaluate(const std::vector<double>& x) const override { return inner_.evaluate(full(x)); }
+    std::vector<double> toUnit(const std::vector<double>& x) const override;
+    std::vector<double> fromUnit(const std::vector<double>& u) const override;
+    std::vector<double> residualRows(const Evaluation& e) const override { return inner_.residualRows(e); }
+    double samplesUsed() const override { return inner_.samplesUsed(); }
+    int evaluations() const override { return inner_.evaluations(); }
+    long integratorEvaluations() const override { return inner_.integratorEvaluations(); }
+    double simulatedSeconds() const override { return inner_.simulatedSeconds(); }
+    std::vector<double> full(const std::vector<double>& reduced) const;  // the pinned value put back
+    std::vector<double> reduced(const std::vector<double>& full) const;  // the pinned value taken out
+
+private:
+    const FitObjective& inner_;
+    size_t index_;
+    double value_;
+    TrialSpec trial_;  // inner's, less the pinned parameter
+};
+
+// A walk along the profile of parameter `index` (the objective minimised
+// over the others with it pinned): from x (objective f), the parameter is
+// pinned at x_index +- s of its range, s = 0.08, 0.04, 0.02, 0.01, and the
+// others refitted from x (`inner`: their polish; its starts and
+// standard_errors are the walk's own, its first step 0.02 unless smaller);
+// a lower objective moves x there, at most 4 moves per s. Returns x moved
+// (or as it was) and its objective in f.
+// Why: where the data fix a combination of this parameter and another better
+// than either (a damping ramp that ends late: its slope (f - 1) / t0 shapes
+// the response long before t0 does), the objective is a long curved valley
+// along it, and a joint polish stops where its budget ends, short of the
+// valley's lowest point; along the profile the valley is one coordinate.
+// Limits: a local walk (0.08 of the range at most per move); each step
+// costs one polish of the others.
+std::vector<double> walkProfile(const FitObjective& p, size_t index, std::vector<double> x, double& f,
+                                const FitOptions& inner);
 
 }  // namespace neckval

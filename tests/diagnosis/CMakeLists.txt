@@ -14,11 +14,15 @@ neckval_add_test(test_verdict test_verdict.cpp LIBS neckval_diagnose)
 neckval_add_test(test_check_case test_check_case.cpp LIBS neckval_diagnose)
 # Issue 15: a sparse reference compared at its own points (closed form: a half-sine).
 neckval_add_test(test_fit_points test_fit_points.cpp LIBS neckval_diagnose)
+# The fit's search on closed-form objectives: a polish never returns worse than its start, the profile walk (issue 15).
+neckval_add_test(test_fit_search test_fit_search.cpp LIBS neckval_diagnose)
 # Issue 15: the independent truth generator and a 2-draw CI subset of
 # bench/truth_bench (a fixed seed; NECKVAL_TRUTH_SEED tries another); about 2 diagnoses.
 neckval_add_test(test_truth_draws test_truth_draws.cpp LIBS neckval_truth_trial PROPERTIES LABELS truth TIMEOUT 900)
 # Issue 15: a verdict a gate decided carries the evidence's confidence (one VDT L7 truth draw, about 6 s).
 neckval_add_test(test_gated_confidence test_gated_confidence.cpp LIBS neckval_truth_trial)
+# Issue 15: a damping ramp ending late timed within 5 ms (one BioSID truth draw, one candidate).
+neckval_add_test(test_onset_search test_onset_search.cpp LIBS neckval_truth_trial)
 neckval_add_test(test_effects_living test_effects_living.cpp LIBS neckval_diagnose neckval_io)
 # neckval diagnose on a sparse digitised reference (about 40 s of CPU).
 add_test(NAME diagnosis.sparse_digitised_reference

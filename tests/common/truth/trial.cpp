@@ -62,8 +62,11 @@ void scoreDiagnosis(TrialOutcome& o, const DiagnosisResult& r, const CaseSpec& c
                     for (const auto& [n, v] : mech.params)
                         if (n == p.name) hidden = v;
                     if (std::isnan(hidden) || mech.id != o.expected) continue;  // another law form: no size to compare
-                    if (p.name == "t0") o.onset_error_ms = std::abs(c.fit.x[k] - hidden);
-                    else if (!std::isnan(p.none) && std::isnan(o.size_error)) o.size_error = calcSizeError(p, c.fit.x[k], hidden);
+                    if (p.name == "t0") {
+                        o.onset_error_ms = std::abs(c.fit.x[k] - hidden);
+                        o.onset_fit_ms = c.fit.x[k];
+                        o.onset_se_ms = k < c.fit.se.size() ? c.fit.se[k] : NAN;
+                    } else if (!std::isnan(p.none) && std::isnan(o.size_error)) o.size_error = calcSizeError(p, c.fit.x[k], hidden);
                 }
         }
     }
@@ -73,7 +76,9 @@ void scoreDiagnosis(TrialOutcome& o, const DiagnosisResult& r, const CaseSpec& c
 // Diagnoses a measured reference blind on the case's default variant, told
 // the reference's filter as a case declares it; the wall time goes to o.
 // A failing draw is read from its whole diagnosis (every candidate's fit
-// and BIC): NECKVAL_TRUTH_DUMP=DIR writes it as DIR/<tag>SEED_INDEX.json.
+// and BIC): NECKVAL_TRUTH_DUMP=DIR writes it as DIR/<tag>SEED_INDEX.json,
+// and the measured reference the diagnosis saw as DIR/<tag>SEED_INDEX.ref.json
+// (t in s, the channels in SI, the declared CFC: bench/onset_profile reads it).
 DiagnosisResult diagnoseBlind(const CaseSpec& c, const Reference& ref, const NoiseModel& noise, const TrialRequest& rq,
                               const std::string& tag, TrialOutcome& o) {
     CaseSpec cs = c;
@@ -87,9 +92,13 @@ DiagnosisResult diagnoseBlind(const CaseSpec& c, const Reference& ref, const Noi
     const auto t0 = std::chrono::steady_clock::now();
     DiagnosisResult r = diagnose(cs, cs.default_variant, ref.t, ref.channels, "truth", opt);
     o.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (const char* dir = std::getenv("NECKVAL_TRUTH_DUMP"))
-        std::ofstream(std::string(dir) + "/" + tag + std::to_string(rq.seed) + "_" + std::to_string(rq.index) + ".json")
-            << toJson(r, cs).dump(1) << "\n";
+    if (const char* dir = std::getenv("NECKVAL_TRUTH_DUMP")) {
+        const std::string stem = std::string(dir) + "/" + tag + std::to_string(rq.seed) + "_" + std::to_string(rq.index);
+        std::ofstream(stem + ".json") << toJson(r, cs).dump(1) << "\n";
+        nlohmann::json ch = nlohmann::json::object();
+        for (const auto& [name, y] : ref.channels) ch[name] = y;
+        std::ofstream(stem + ".ref.json") << nlohmann::json{{"t", ref.t}, {"channels", ch}, {"cfc", noise.cfc}}.dump() << "\n";
+    }
     return r;
 }
 

@@ -33,8 +33,12 @@ struct TrialOutcome {
     std::string kind, expected, verdict;
     std::vector<std::string> ambiguous_with;
     double confidence = 0, rms_change = 0;
-    double size_error = NAN;       // the expected effect's size (calcSizeError), in-catalog draws
-    double onset_error_ms = NAN;   // |t0 fitted - t0 hidden|
+    double size_error = NAN;      // the expected effect's size (calcSizeError), in-catalog draws
+    double onset_error_ms = NAN;  // |t0 fitted - t0 hidden|
+    // The fitted t0 and its standard error (the diagnosis's, N_eff-inflated:
+    // diagnosis.json's ci95 is t0 +- 1.96 se): whether the data time the
+    // effect at all, and whether the truth is inside what the fit claims.
+    double onset_fit_ms = NAN, onset_se_ms = NAN;
     bool right = false;            // verdict == expected (for out-of-catalog: unexplained, or nothing named above 0.5)
     bool named = false;            // the verdict names an effect
     bool wrong_confident = false;  // names a wrong effect with confidence >= 0.95
