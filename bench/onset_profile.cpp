@@ -105,14 +105,14 @@ int main(int argc, char** argv) {
     for (const auto& fp : freeParams) x0.push_back(fp.mode == "scale" ? 1.0 : nominal.params.at(fp.params[0]).scalar());
     const size_t nf = x0.size();
     for (const auto& p : params) x0.push_back(truthX.count(p.name) ? truthX.at(p.name) : p.start);
-    for (size_t k = 0; k < x0.size(); ++k) {
-        const std::string& name = k < nf ? freeParams[k].name : params[k - nf].name;
-        if (startX.count(name)) x0[k] = startX.at(name);
-    }
     {
         FitProblem p(cs, T, drive, {effect, freeParams, params, nominal});
         const Evaluation e = p.evaluate(x0);
         std::printf("J at the truth's parameters (free at nominal): %.6g (%s)\n", e.objective, e.ok ? "ok" : e.failure.c_str());
+    }
+    for (size_t k = 0; k < x0.size(); ++k) {
+        const std::string& name = k < nf ? freeParams[k].name : params[k - nf].name;
+        if (startX.count(name)) x0[k] = startX.at(name);
     }
     const EffectParam& tp = params[static_cast<size_t>(ti)];
     if (std::isnan(from)) from = tp.lo;

@@ -112,7 +112,7 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
         std::printf("\n");
     }
     int nIn = 0, inRight = 0, nSize = 0, sizeOk = 0, nOnset = 0, onsetOk = 0, nFree = 0, freeNamed = 0, nOut = 0,
-        outRight = 0, wrongConf = 0, wrongVerdictConf = 0;
+        outRight = 0, wrongConf = 0, wrongVerdictConf = 0, onsetCovered = 0, nTimed = 0, timedOk = 0;
     std::vector<double> sizeErr, onsetErr, wall;
     for (const auto* o : v) {
         wall.push_back(o->wall_seconds);
@@ -130,6 +130,14 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
                 ++nOnset;
                 onsetOk += o->onset_error_ms <= 5;
                 onsetErr.push_back(o->onset_error_ms);
+                // The diagnosis's own 95 % interval (t0 +- 1.96 se): does it
+                // hold the truth, and is the onset right where it claims +-5 ms?
+                const double half = 1.96 * o->onset_se_ms;
+                onsetCovered += o->onset_error_ms <= half;
+                if (half <= 5) {
+                    ++nTimed;
+                    timedOk += o->onset_error_ms <= 5;
+                }
             }
         } else if (o->kind == "none" || o->kind == "parameter_only") {
             ++nFree;
@@ -146,6 +154,9 @@ void summarise(const std::string& title, const std::vector<const TrialOutcome*>&
                 med(sizeErr), mx(sizeErr));
     std::printf("  of those, onset within 5 ms       %s   median error %.2f ms, worst %.2f ms\n",
                 rate(onsetOk, nOnset).c_str(), med(onsetErr), mx(onsetErr));
+    std::printf("  of those, truth in the stated 95 %% interval  %s\n", rate(onsetCovered, nOnset).c_str());
+    std::printf("  of those timed to +-5 ms (95 %%), within 5 ms %s   (the others: the data do not time the effect to 5 ms)\n",
+                rate(timedOk, nTimed).c_str());
     std::printf("effect-free + parameter-only, named %s   (target <= 0.05, upper bound stated)\n", rate(freeNamed, nFree).c_str());
     std::printf("out-of-catalog, unexplained/<=0.5   %s   (target >= 0.80)\n", rate(outRight, nOut).c_str());
     std::printf("all, wrong name with conf >= 0.95   %s   (target <= 0.02)\n", rate(wrongConf, static_cast<int>(v.size())).c_str());
