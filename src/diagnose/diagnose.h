@@ -7,7 +7,8 @@
 //  3a. effects a recalibration reproduces on the compared channels set
 //     aside (checkMimicry: the data cannot tell them apart);
 //  3. each other applicable effect of the catalog fitted jointly with the free
-//     parameters (BOBYQA from several starts, seeded by step 2);
+//     parameters (BOBYQA from several starts, seeded by step 2; an effect
+//     with a time parameter t0 then walks t0's profile, fit.h walkProfile);
 //  4. models compared by AICc and BIC on the Gaussian profile likelihood,
 //     -2 log L = sum_c N_eff,c log(RSS_c / N_c), with the effective sample
 //     size N_eff,c = N_c (1 - rho_c) / (1 + rho_c) from the lag-1
