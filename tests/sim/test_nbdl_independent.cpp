@@ -304,7 +304,7 @@ TEST(NbdlIndependent, DrawsAreVisibleAndInBounds) {
             for (const auto& [n, v] : d.mechanism.params) ps += " " + n + "=" + std::to_string(v);
             std::printf("%-24s RMS change %5.1f %% after %d draw(s):%s\n", id.c_str(), 100 * d.rms_change, d.attempts,
                         ps.c_str());
-            const bool fixedSize = id == "base_rotation" || id == "gravity_offset";
+            const bool fixedSize = id == "base_rotation" || id == "gravity_offset" || id == "t1_motion";
             EXPECT_GE(d.rms_change, fixedSize ? 0.03 : 0.05) << id;
             EXPECT_EQ(d.mechanism.kind, kind) << id;
             for (const auto& [n, v] : d.mechanism.params) EXPECT_TRUE(std::isfinite(v)) << id << " " << n;

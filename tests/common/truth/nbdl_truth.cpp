@@ -845,7 +845,7 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
         {"none", {"none"}},
         {"in_catalog",
          {"stiffness_decay", "upper_joint_compliance", "added_head_mass", "time_offset", "gravity_offset", "base_rotation",
-          "upper_joint_nonlinear", "active_muscles"}},
+          "upper_joint_nonlinear", "active_muscles", "shear_compliance", "t1_motion"}},
         {"parameter_only", {"scales"}},
         // flexion_stop is not drawn: at one level of eight it changes the nine
         // channels by 2-5 % (the other levels take the motion; measured).
@@ -857,7 +857,7 @@ const std::vector<std::string>& listNbdlMechanisms(const std::string& kind) {
 }
 
 const std::vector<std::string>& listNbdlLateMechanisms() {
-    static const std::vector<std::string> late = {"active_muscles"};
+    static const std::vector<std::string> late = {"active_muscles", "shear_compliance", "t1_motion"};
     return late;
 }
 

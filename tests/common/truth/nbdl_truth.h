@@ -146,9 +146,10 @@ struct NbdlTrace {
 // The mechanisms this generator knows for NBDL frontal, by kind.
 const std::vector<std::string>& listNbdlMechanisms(const std::string& kind);
 // Those of them added after the truth bench's draws were first numbered
-// (active_muscles): the bench's default list puts them after every kind,
-// so that a seed's draws 0-12 (one cycle of the 13 before) keep their
-// mechanism (bench/README.md reruns such indices).
+// (active_muscles, then shear_compliance and t1_motion): the bench's
+// default list puts them after every kind, in this order, so that a seed's
+// draws 0-12 (one cycle of the 13 before) and 13 keep their mechanism
+// (bench/README.md reruns such indices); the cycle is 16.
 const std::vector<std::string>& listNbdlLateMechanisms();
 
 struct NbdlInputs {
