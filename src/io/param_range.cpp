@@ -41,10 +41,13 @@ std::string paramRangeProblem(const ModelSpec& m, const std::string& name, const
             return "must lie in [0, 1] (" + p + ")";
         if (p == "stretch_gain" && !all([](double x) { return x >= 0; })) return "must be >= 0 (stretch_gain; 0 = off)";
         if (p == "stretch_threshold" && !all([](double x) { return x >= 0; })) return "must be >= 0 (stretch_threshold)";
-        if (p == "stretch_stages" && !all([](double x) { return x >= 1 && x == std::round(x); }))
-            return "must be a whole number >= 1 (stretch_stages)";
+        if ((p == "stretch_stages" || p == "vestibular_stages") && !all([](double x) { return x >= 1 && x == std::round(x); }))
+            return "must be a whole number >= 1 (" + p + ")";
+        if ((p == "vestibular_gain" || p == "vestibular_threshold") && !all([](double x) { return x >= 0; }))
+            return "must be >= 0 (" + p + (p == "vestibular_gain" ? "; 0 = off)" : ")");
         if (p != "enabled" && p != "bracing" && p != "reflex" && p != "onset" && p != "delay" && p != "stretch_gain" &&
-            p != "stretch_threshold" && !all([](double x) { return x > 0; }))
+            p != "stretch_threshold" && p != "vestibular_gain" && p != "vestibular_threshold" &&
+            !all([](double x) { return x > 0; }))
             return "must be > 0 (" + p + ")";
     }
     if (owner.rfind("muscle.", 0) == 0 && p == "area" && !all([](double x) { return x > 0; }))

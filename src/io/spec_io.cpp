@@ -171,14 +171,14 @@ JointLawSpec readJointLaw(const TomlTable& l, const std::set<std::string>& joint
 
 // [muscle_active] (model/muscle_hill.h): the contractile element of every
 // muscle, "muscle.active.<key>"; `enabled` 0 builds the passive muscles
-// alone; stretch_gain 0 leaves the stretch reflex off. [initial_state] equilibrium = 1: start from the static equilibrium
+// alone; stretch_gain 0 leaves the stretch reflex off, vestibular_gain 0 the vestibular drive. [initial_state] equilibrium = 1: start from the static equilibrium
 // under gravity (model/equilibrium.h).
 void readActiveMuscleParts(const TomlTable& top, ModelSpec& m, bool anyMuscle) {
     struct Key {
         const char *name, *si;
         double lo, hi;
     };
-    static const Key keys[] = {{"enabled", "1", 0, 1}, {"sigma_max", "N/m^2", 0, 1e7}, {"gamma", "1", 1e-3, 10}, {"v_max", "1/s", 0.1, 100}, {"Af", "1", 1e-3, 10}, {"Flen", "1", 1, 10}, {"tau_act", "s", 1e-4, 1}, {"tau_deact", "s", 1e-4, 1}, {"bracing", "1", 0, 1}, {"reflex", "1", 0, 1}, {"onset", "s", 0, 10}, {"delay", "s", 0, 10}, {"stretch_gain", "1", 0, 100}, {"stretch_delay", "s", 1e-4, 1}, {"stretch_stages", "1", 1, 20}, {"stretch_threshold", "1", 0, 1}};
+    static const Key keys[] = {{"enabled", "1", 0, 1}, {"sigma_max", "N/m^2", 0, 1e7}, {"gamma", "1", 1e-3, 10}, {"v_max", "1/s", 0.1, 100}, {"Af", "1", 1e-3, 10}, {"Flen", "1", 1, 10}, {"tau_act", "s", 1e-4, 1}, {"tau_deact", "s", 1e-4, 1}, {"bracing", "1", 0, 1}, {"reflex", "1", 0, 1}, {"onset", "s", 0, 10}, {"delay", "s", 0, 10}, {"stretch_gain", "1", 0, 100}, {"stretch_delay", "s", 1e-4, 1}, {"stretch_stages", "1", 1, 20}, {"stretch_threshold", "1", 0, 1}, {"vestibular_gain", "s^2/m", 0, 10}, {"vestibular_delay", "s", 1e-4, 1}, {"vestibular_stages", "1", 1, 20}, {"vestibular_threshold", "m/s^2", 0, 1e4}};
     if (top.has("muscle_active")) {
         const TomlTable t = top.sub("muscle_active");
         if (!anyMuscle) t.fail("enabled", "an active part needs [[muscle]] elements");
@@ -189,7 +189,8 @@ void readActiveMuscleParts(const TomlTable& top, ModelSpec& m, bool anyMuscle) {
             Param p = readParam(t, k.name, k.si, 1);
             if (!(p.scalar() >= k.lo && p.scalar() <= k.hi))
                 t.fail(k.name, "must lie in [" + std::to_string(k.lo) + ", " + std::to_string(k.hi) + "] " + k.si);
-            if (std::string(k.name) == "stretch_stages" && p.scalar() != std::round(p.scalar()))
+            if ((std::string(k.name) == "stretch_stages" || std::string(k.name) == "vestibular_stages") &&
+                p.scalar() != std::round(p.scalar()))
                 t.fail(k.name, "must be a whole number of delay stages");
             m.params[std::string("muscle.active.") + k.name] = p;
         }

@@ -62,7 +62,12 @@ struct SpatialParts::Data {
     HillParams hill;
     ExcitationParams excitation;
     StretchReflexParams reflex;
-    std::vector<double> length0;  // each muscle's length at t = 0 (recordPoses): the stretch's zero
+    // The vestibular drive (vestibular.gain != 0): its chain after the
+    // stretch reflex's stages (vStart()), sensed at the head's cg.
+    VestibularParams vestibular;
+    MobilizedBodyIndex vestibularBody;
+    Vec3 vestibularStation, vestibularV0;  // the head cg (body frame); its velocity at t = 0 (ground)
+    std::vector<double> length0;           // each muscle's length at t = 0 (recordPoses): the stretch's zero
     const GeneralForceSubsystem* forces = nullptr;
     mutable ZIndex zStart;
     std::map<std::string, Vec3> initialPos;  // "<body>.<point>|<ref>" -> p - ref origin, ground axes
@@ -114,6 +119,29 @@ struct SpatialParts::Data {
                       : 0;
     }
     double activation(const State& s, size_t i) const { return forces->getZ(s)[zStart + static_cast<int>(i)]; }
+    int nStretchStates() const { return reflex.gain != 0 ? static_cast<int>(muscles.size()) * reflex.stages : 0; }
+    int nVestibularStates() const { return vestibular.gain != 0 ? countVestibularStates(vestibular) : 0; }
+    int vStart() const { return zStart + static_cast<int>(muscles.size()) + nStretchStates(); }
+    // The head cg's velocity relative to t = 0 (ground, m/s) and the
+    // vestibular chain's states, as arrays for muscle_hill.h's functions.
+    void vestibularInputs(const State& s, double v[3], std::vector<double>& y) const {
+        const Vec3 vel =
+            matter->getMobilizedBody(vestibularBody).findStationVelocityInGround(s, vestibularStation) - vestibularV0;
+        for (int k = 0; k < 3; ++k) v[k] = vel[k];
+        const Vector& z = forces->getZ(s);
+        y.resize(static_cast<size_t>(nVestibularStates()));
+        for (int k = 0; k < nVestibularStates(); ++k) y[static_cast<size_t>(k)] = z[vStart() + k];
+    }
+    // The open-loop excitation plus the vestibular drive (clipped to [0, 1]):
+    // what every muscle gets before its own stretch reflex.
+    double commonExcitation(const State& s) const {
+        const double u = calcExcitation(excitation, s.getTime());
+        if (vestibular.gain == 0) return u;
+        double v[3];
+        std::vector<double> y;
+        vestibularInputs(s, v, y);
+        return std::min(1.0, u + calcVestibularExcitation(vestibular, calcVestibularSignal(vestibular, v, y.data())));
+    }
     // Passive plus (if active) contractile tension of muscle i [N].
     double tension(const State& s, size_t i, double L, double Ldot) const {
         const Muscle& m = muscles[i];
@@ -154,13 +182,13 @@ public:
     void realizeTopology(State& s) const override {
         if (!d_->active) return;
         const int N = static_cast<int>(d_->muscles.size());
-        Vector z(N + (d_->reflex.gain != 0 ? N * d_->reflex.stages : 0), 0.0);
+        Vector z(N + d_->nStretchStates() + d_->nVestibularStates(), 0.0);
         for (int i = 0; i < N; ++i) z[i] = calcExcitation(d_->excitation, -1e9);
         d_->zStart = d_->forces->allocateZ(s, z);
     }
     void realizeAcceleration(const State& s) const override {
         if (!d_->active) return;
-        const double u = calcExcitation(d_->excitation, s.getTime());
+        const double u = d_->commonExcitation(s);
         Vector& zdot = d_->forces->updZDot(s);
         const Vector& z = d_->forces->getZ(s);
         const int N = static_cast<int>(d_->muscles.size()), n = d_->reflex.stages;
@@ -177,6 +205,13 @@ public:
                 ui = calcReflexExcitation(d_->reflex, u, y.back());
             }
             zdot[d_->zStart + i] = calcActivationRate(d_->hill, ui, d_->activation(s, static_cast<size_t>(i)));
+        }
+        if (d_->vestibular.gain != 0) {
+            double v[3];
+            std::vector<double> yv, yvdot(static_cast<size_t>(d_->nVestibularStates()));
+            d_->vestibularInputs(s, v, yv);
+            calcVestibularRates(d_->vestibular, v, yv.data(), yvdot.data());
+            for (int k = 0; k < d_->nVestibularStates(); ++k) zdot[d_->vStart() + k] = yvdot[static_cast<size_t>(k)];
         }
     }
     // Reported through SpatialParts::calcElasticEnergy (SimbodyModel::calcEnergy).
@@ -285,6 +320,21 @@ SpatialParts::SpatialParts(SimbodyMatterSubsystem& matter, GeneralForceSubsystem
         if (d_->reflex.gain != 0 && !(d_->reflex.delay > 0 && d_->reflex.stages >= 1))
             throw std::invalid_argument("model " + spec.id +
                                         ": the stretch reflex needs stretch_delay > 0 and stretch_stages >= 1");
+        d_->vestibular.gain = opt("vestibular_gain", 0);
+        d_->vestibular.delay = opt("vestibular_delay", d_->vestibular.delay);
+        d_->vestibular.stages = static_cast<int>(std::lround(opt("vestibular_stages", d_->vestibular.stages)));
+        d_->vestibular.threshold = opt("vestibular_threshold", 0);
+        if (d_->vestibular.gain != 0) {
+            if (!(d_->vestibular.delay > 0 && d_->vestibular.stages >= 1))
+                throw std::invalid_argument("model " + spec.id +
+                                            ": the vestibular drive needs vestibular_delay > 0 and vestibular_stages >= 1");
+            const auto head = bodyIx.find("head");
+            if (head == bodyIx.end())
+                throw std::invalid_argument("model " + spec.id +
+                                            ": vestibular_gain is not 0 but the model has no body 'head' (its sensor)");
+            d_->vestibularBody = head->second;
+            d_->vestibularStation = d_->station("head", "com");
+        }
     }
     if (!d_->elements.empty() || !d_->muscles.empty()) Force::Custom(forces, new SpatialForce(d_));
 }
@@ -305,6 +355,18 @@ void SpatialParts::recordPoses(const State& s) {
     d_->muscleInsertion0.clear();
     d_->muscleTension0.clear();
     d_->length0.clear();
+    // The vestibular drive's zero: the head's velocity at the start, with
+    // the prescribed speeds (an initial speed of the base) set as the
+    // integrator will set them (the default state holds u = 0 for them).
+    if (d_->vestibular.gain != 0) {
+        State c = s;
+        const System& sys = d_->matter->getSystem();
+        sys.realize(c, Stage::Position);
+        sys.prescribeU(c);
+        sys.realize(c, Stage::Velocity);
+        d_->vestibularV0 =
+            d_->matter->getMobilizedBody(d_->vestibularBody).findStationVelocityInGround(c, d_->vestibularStation);
+    }
     for (size_t i = 0; i < d_->muscles.size(); ++i) {
         const Muscle& m = d_->muscles[i];
         d_->length0.push_back(d_->length(s, m));
@@ -371,7 +433,7 @@ double SpatialParts::calcMuscleExcitation(const State& s, const std::string& mus
     const int N = static_cast<int>(d_->muscles.size()), n = d_->reflex.stages;
     for (int i = 0; i < N; ++i)
         if (d_->muscles[static_cast<size_t>(i)].name == muscle) {
-            const double u = calcExcitation(d_->excitation, s.getTime());
+            const double u = d_->commonExcitation(s);
             if (d_->reflex.gain == 0) return u;
             return calcReflexExcitation(d_->reflex, u, d_->forces->getZ(s)[d_->zStart + N + i * n + n - 1]);
         }

@@ -32,6 +32,29 @@ double calcReflexExcitation(const StretchReflexParams& r, double u, double delay
     return std::clamp(u + r.gain * std::max(0.0, delayed_stretch - r.threshold), 0.0, 1.0);
 }
 
+void calcVestibularRates(const VestibularParams& p, const double* v, const double* y, double* ydot) {
+    const double rate = p.stages / p.delay;  // 1 / theta
+    for (int k = 0; k < 3; ++k) ydot[k] = (v[k] - y[k]) * rate;
+    double a = 0;  // |v - w| / theta: the acceleration through the first lag, m/s^2
+    for (int k = 0; k < 3; ++k) a += (v[k] - y[k]) * (v[k] - y[k]);
+    double x = std::sqrt(a) * rate;
+    for (int k = 3; k < countVestibularStates(p); ++k) {
+        ydot[k] = (x - y[k]) * rate;
+        x = y[k];
+    }
+}
+
+double calcVestibularSignal(const VestibularParams& p, const double* v, const double* y) {
+    if (p.stages > 1) return y[countVestibularStates(p) - 1];
+    double a = 0;
+    for (int k = 0; k < 3; ++k) a += (v[k] - y[k]) * (v[k] - y[k]);
+    return std::sqrt(a) * p.stages / p.delay;
+}
+
+double calcVestibularExcitation(const VestibularParams& p, double signal) {
+    return p.gain * std::max(0.0, signal - p.threshold);
+}
+
 double calcActivationRate(const HillParams& p, double u, double a) {
     return (u - a) / (u > a ? p.tau_act : p.tau_deact);
 }

@@ -103,4 +103,36 @@ void calcDelayChainRates(const StretchReflexParams& r, double x, const double* y
 double calcReflexExcitation(const StretchReflexParams& r, double u, double delayed_stretch);
 double calcActivationRate(const HillParams& p, double u, double a);  // da/dt, 1/s
 
+// Vestibular drive (off by default): one excitation added to every muscle
+// from the head's sensed linear acceleration (the otoliths' signal; the
+// vestibulocollic reflex),
+//   u_i(t) += g_v max(0, y_v(t) - y_vth),   y_v: |a_head| through a chain
+//   of n lags of tau_v / n each (mean latency tau_v),
+// a_head the kinematic acceleration of the head cg in ground, relative to
+// the start. Its first lag acts on the head's velocity v (v relative to
+// its value at t = 0): w' = (v - w) / theta, and (v - w) / theta is then
+// a through one first-order lag (theta (v - w)/theta)' = a - (v - w)/theta),
+// so the chain needs no acceleration (force elements see the state up to
+// velocities); the magnitude goes through the other n - 1 lags. States:
+// 3 + n - 1. Unlike the stretch reflex it is the same for all muscles and
+// it grows with the stimulus, not with each muscle's stretch.
+// Limits: the sensor is at the head cg (the labyrinths sit about 2-3 cm
+// from it; their angular-acceleration term is left out), the magnitude
+// only (no direction tuning, no canal (angular velocity) signal); the
+// gain has no source for these volunteers (a fit sets it).
+struct VestibularParams {
+    double gain = 0;       // s^2/m, excitation per m/s^2 of sensed acceleration; 0 = off
+    double delay = 0.013;  // s, the chain's mean latency tau_v
+    int stages = 4;        // -, n lags (the first on the velocity vector)
+    double threshold = 0;  // m/s^2, below which the drive is silent
+};
+inline int countVestibularStates(const VestibularParams& p) { return 3 + p.stages - 1; }
+// Rates of the chain's states y (w[3], then the n - 1 magnitude stages)
+// for the head velocity v[3] (m/s, relative to t = 0).
+void calcVestibularRates(const VestibularParams& p, const double* v, const double* y, double* ydot);
+// The chain's output y_v (m/s^2): the sensed acceleration magnitude after the latency.
+double calcVestibularSignal(const VestibularParams& p, const double* v, const double* y);
+// The excitation it adds, g_v max(0, y_v - y_vth) (not clipped: the caller clips the sum).
+double calcVestibularExcitation(const VestibularParams& p, double signal);
+
 }  // namespace neckval

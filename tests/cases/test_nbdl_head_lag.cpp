@@ -156,5 +156,22 @@ TEST(NbdlHeadRotationStop, PeakBelowTheRunsAt12gConflict) {
     EXPECT_LT(peakOf(s.t, s.get("chin_chest_moment").values).value, 1e-3);  // N m: open over 0-200 ms
 }
 
+// Stop 24 (15 g README "A vestibular drive, tested and not adopted"):
+// variant calibrated_vestibular, the reflex step replaced by a drive
+// proportional to the head's sensed acceleration, fitted on the 15 g runs
+// LX1635-37 only (params/nbdl-frontal-vestibular.toml). The fitted gain
+// saturates the excitation at both severities, so the 12 g peak stays
+// below the runs (68.2 deg against 71.6-98.2): the conflict documented.
+// The lag criterion holds (29.8 deg at 103.5 ms; 25.3 deg at 108.0 ms).
+TEST(NbdlVestibularDrive, LagReproducedAtBothSeverities) {
+    expectLagReproduced("nbdl-frontal-15g", "calibrated_vestibular");
+    expectLagReproduced("nbdl-frontal-12g", "calibrated_vestibular");
+}
+TEST(NbdlVestibularDrive, PeakBelowTheRunsAt12gConflict) {
+    const std::string c = "nbdl-frontal-12g";
+    const double p = modelPeak(c, "head_rot_y", "calibrated_vestibular").value;
+    EXPECT_LT(p, runPeakRange(c).first - 2 * kDeg) << p / kDeg << " deg";
+}
+
 }  // namespace
 }  // namespace neckval

@@ -15,6 +15,8 @@
 #include "model/builder_spatial.h"
 #include "model/muscle_hill.h"
 #include "model/spec.h"
+#include "common/erlang_chain.h"
+#include "common/one_muscle_spec.h"
 
 #include <gtest/gtest.h>
 
@@ -27,17 +29,8 @@
 namespace neckval {
 namespace {
 
-double gammaP(int n, double x) {  // regularized lower incomplete gamma, integer n
-    double term = 1, sum = 1;
-    for (int k = 1; k < n; ++k) sum += (term *= x / k);
-    return 1 - std::exp(-x) * sum;
-}
-
-double chainStep(int n, double tau, double t) { return t <= 0 ? 0 : gammaP(n, t * n / tau); }
-double chainRamp(int n, double tau, double t) {
-    const double th = tau / n;
-    return t <= 0 ? 0 : t * gammaP(n, t / th) - n * th * gammaP(n + 1, t / th);
-}
+using testing::chainRamp;
+using testing::chainStep;
 
 // The chain of calcDelayChainRates integrated by classical RK4 at a fixed
 // step h for an input x(t); returns y_n at each of `times`.
@@ -128,61 +121,18 @@ TEST(StretchReflex, ExcitationAddsTheRectifiedDelayedStretchAndClips) {
 // tau_act = 15 ms); the integral by composite Simpson on 4000 intervals of
 // the closed-form integrand (error < 1e-12). Shortening (v < 0): no
 // stretch reflex, a = u = b throughout.
-struct SlidingMuscle {
-    SimTK::MultibodySystem sys;
-    SimTK::SimbodyMatterSubsystem matter{sys};
-    SimTK::GeneralForceSubsystem forces{sys};
-    std::unique_ptr<spatial::SpatialParts> parts;
-
+struct SlidingMuscle : testing::OneMuscleRig {
     SlidingMuscle(double v, double gain, double bracing) {
-        const SimTK::Body::Rigid body(SimTK::MassProperties(1, SimTK::Vec3(0), SimTK::Inertia(0.01)));
-        SimTK::MobilizedBody::Weld a(matter.Ground(), SimTK::Transform(), body, SimTK::Transform());
-        SimTK::MobilizedBody::Slider b(matter.Ground(), SimTK::Transform(SimTK::Vec3(0.1, 0, 0)), body,
-                                       SimTK::Transform());
-        SimTK::Motion::Steady(b, v);
-        ModelSpec spec;
-        spec.id = "sliding-muscle";
-        spec.muscles.push_back({"m", "A", "B"});
-        const Provenance why{"assumed", "test"};
-        auto set3 = [&](const std::string& k, SimTK::Vec3 x) {
-            Param p;
-            p.value = {x[0], x[1], x[2]};
-            p.origin = why;
-            spec.params[k] = p;
-        };
-        auto set1 = [&](const std::string& k, double x) {
-            Param p;
-            p.value = {x};
-            p.origin = why;
-            spec.params[k] = p;
-        };
-        set3("muscle.m.origin", SimTK::Vec3(0));
-        set3("muscle.m.insertion", SimTK::Vec3(0));
-        set1("muscle.m.area", 1e-4);
-        set1("muscle.k", 0);  // no passive tension (it does not matter: the motion is prescribed)
-        set1("muscle.a", 0.7);
-        set1("muscle.cap_fraction", 0.95);
-        const std::pair<const char*, double> act[] = {
-            {"enabled", 1}, {"sigma_max", 0.61e6}, {"gamma", 0.45}, {"v_max", 10}, {"Af", 0.25}, {"Flen", 1.8}, {"tau_act", 0.015}, {"tau_deact", 0.050}, {"bracing", bracing}, {"reflex", bracing}, {"onset", 10}, {"delay", 0}, {"stretch_gain", gain}, {"stretch_delay", 0.025}, {"stretch_stages", 4}};
-        for (const auto& [k, x] : act) set1(std::string("muscle.active.") + k, x);
-        parts = std::make_unique<spatial::SpatialParts>(
-            matter, forces, spec,
-            std::map<std::string, SimTK::MobilizedBodyIndex>{{"A", a.getMobilizedBodyIndex()}, {"B", b.getMobilizedBodyIndex()}});
-        sys.realizeTopology();
-        parts->initialize(sys);
+        SimTK::Motion::Steady(slider, v);
+        build(testing::makeOneMuscleSpec("sliding-muscle", "A", "B", 0.61e6, bracing,
+                                         {{"stretch_gain", gain}, {"stretch_delay", 0.025}, {"stretch_stages", 4}}),
+              "A", "B");
     }
 };
 
 double predictedActivation(double b, double g, double rate, double t) {
-    const int N = 4000;
-    const double tau = 0.015, h = t / N;
-    double sum = 0;
-    for (int k = 0; k <= N; ++k) {
-        const double s = k * h;
-        const double f = std::exp(-(t - s) / tau) * chainRamp(4, 0.025, s) / tau;
-        sum += f * (k == 0 || k == N ? 1 : (k % 2 ? 4 : 2));
-    }
-    return b + g * rate * sum * h / 3;
+    return testing::activationAbove(
+        b, 0.015, [&](double s) { return g * rate * chainRamp(4, 0.025, s); }, t);
 }
 
 TEST(StretchReflex, SingleMuscleStretchedAtConstantSpeed) {

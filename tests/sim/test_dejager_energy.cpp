@@ -289,3 +289,23 @@ TEST(DejagerModel, EnergyBalanceFrontalWithTheStretchReflex) {
     EXPECT_GT(b.max_excitation, 0.79);
     EXPECT_GT(std::abs(b.w_muscle), 0.1);
 }
+
+// The vestibular drive on (model/muscle_hill.h): variant calibrated with a
+// drive of 0.05 per g of the head's sensed acceleration (13 ms, 4 stages)
+// on top of its reflex step, 0-190 ms. Like the stretch reflex it changes
+// only the activations (with 6 chain states beside the 30 activations), so
+// the balance must close to the same 1e-3 J. Not vacuous: the drive must
+// lift the excitation above the open-loop 0.69 by more than 0.1 (the head
+// reaches about 27 g). What it checks is the work counting, not the drive's
+// law (tests/model/test_vestibular_drive checks the law).
+TEST(DejagerModel, EnergyBalanceFrontalWithTheVestibularDrive) {
+    const CaseSpec cs = frontal();
+    ModelSpec spec = cs.modelFor("calibrated");
+    spec.setParam("muscle.active.vestibular_gain", 0.05 / 9.80665, {"assumed", "test"});
+    const Balance b = runBalance(spec, cs, nullptr, 0.19, true);
+    std::printf("largest muscle excitation %.3f, drift %.3g J, muscle work %.3g J\n", b.max_excitation, b.drift,
+                b.w_muscle);
+    EXPECT_LT(b.drift, 1e-3);
+    EXPECT_GT(b.max_excitation, 0.79);
+    EXPECT_GT(std::abs(b.w_muscle), 0.1);
+}
