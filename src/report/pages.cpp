@@ -20,6 +20,7 @@
 #include "pipeline/run_scores.h"
 #include "pipeline/verdict.h"
 #include "report/report.h"
+#include "report/report_util.h"
 #include "score/iso18571.h"
 #include "score/metrics.h"
 
@@ -53,6 +54,13 @@ std::string badge(const std::string& kind) {
 }
 
 std::string safeName(const std::string& s) { return s.empty() ? "default" : s; }
+using report_detail::isDefaultVariant;
+using report_detail::variantsDefaultFirst;
+
+// Beside the name of the case's default variant ([case] default_variant).
+std::string defaultMark(const CaseSpec& cs, const std::string& variant) {
+    return isDefaultVariant(cs, variant) ? "&nbsp;<span class=\"default-variant\">(default)</span>" : "";
+}
 double toDisplay(double si, const std::string& unit) { return si / parseUnit(unit).to_si; }
 
 const char* kStyle =
@@ -68,7 +76,7 @@ const char* kStyle =
     ".prov-reconstructed{background:#ffcdd2}.prov-assumed{background:#f8bbd0}.prov-calibrated{background:#d1c4e9}"
     ".plots{display:flex;flex-wrap:wrap;gap:8px}.plots img{border:1px solid #ddd}"
     "footer{margin-top:2em;border-top:1px solid #ccc;padding-top:0.5em;font-size:0.8em;color:#555}"
-    "small{color:#555}</style>";
+    "small{color:#555}.default-variant{font-weight:bold;color:#1a237e;white-space:nowrap}</style>";
 
 std::string pageHead(const std::string& title) {
     return "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" + esc(title) + "</title>\n" +
@@ -112,7 +120,8 @@ const char* kVerdictHeader =
 std::string verdictRow(const CaseResult& c, const VariantResult& v, const RunSummary& s, const std::string& link) {
     const Verdict d = calcVerdict(c, v);
     std::ostringstream h;
-    h << "<tr><td><a href=\"" << esc(link) << "\">" << esc(safeName(v.variant)) << "</a></td><td>"
+    h << "<tr><td><a href=\"" << esc(link) << "\">" << esc(safeName(v.variant)) << "</a>" << defaultMark(c.spec, v.variant)
+      << "</td><td>"
       << esc(d.reference_kind) << "</td>" << statusCell(d) << rCell(d)
       << requirementsCell(d.gating_pass, d.gating_total, "pass")
       << (d.calibration_total ? fmt::format("<td class=\"calibration\">{} met of {}</td>", d.calibration_met,
@@ -236,7 +245,8 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                         if (safeName(v.variant) == vn)
                             for (const auto& sc : v.scores)
                                 if (sc.channel == ch.name)
-                                    cell = "<span class=\"" + esc(sc.iso.grade) + "\">" + num(sc.iso.total, "{:.3f}") + "</span>";
+                                    cell = "<span class=\"" + esc(sc.iso.grade) + "\">" + num(sc.iso.total, "{:.3f}") + "</span>" +
+                                           defaultMark(c->spec, v.variant);
                     h << "<td>" << cell << "</td>";
                 }
                 h << "<td>" << runRange(c->ceiling, ch.name) << "</td></tr>\n";
@@ -265,7 +275,8 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                         if (safeName(v.variant) == vn && v.ok) {
                             const double pk = peakOf(v.series, chName, unit, c->spec.scoring);
                             const bool inside = n && pk >= lo && pk <= hi;
-                            cell = "<span class=\"" + std::string(n ? (inside ? "pass" : "fail") : "") + "\">" + num(pk, "{:.4g}") + "</span>";
+                            cell = "<span class=\"" + std::string(n ? (inside ? "pass" : "fail") : "") + "\">" + num(pk, "{:.4g}") + "</span>" +
+                                   defaultMark(c->spec, v.variant);
                         }
                     h << "<td>" << cell << "</td>";
                 }
@@ -307,10 +318,10 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
         h << "<tr><td>" << esc(fs::path(f.dir).filename().string()) << "</td><td>&ndash;</td><td>&ndash;</td>"
           << "<td class=\"FAILED\">case FAILED to load</td><td colspan=\"7\">" << esc(f.error) << "</td></tr>\n";
     for (const CaseResult* c : s.cases)
-        for (const auto& v : c->variants) {
-            const std::string link = c->spec.id + "/index.html#" + safeName(v.variant);
+        for (const VariantResult* v : variantsDefaultFirst(*c)) {
+            const std::string link = c->spec.id + "/index.html#" + safeName(v->variant);
             h << "<tr><td><a href=\"" << esc(c->spec.id) << "/index.html\">" << esc(c->spec.id) << "</a></td>"
-              << verdictRow(*c, v, s, link).substr(4);
+              << verdictRow(*c, *v, s, link).substr(4);
         }
     h << "</table>\n";
     h << fmt::format(
@@ -330,7 +341,9 @@ void writeIndexHtml(const RunSummary& s, const std::string& dir) {
     h << "<h2>Cases</h2>\n<ul>\n";
     for (const CaseResult* c : s.cases)
         h << "<li><a href=\"" << esc(c->spec.id) << "/index.html\">" << esc(c->spec.title) << "</a> <small>("
-          << c->variants.size() << " variant(s); reference: " << esc(c->spec.reference.label) << ")</small></li>\n";
+          << c->variants.size() << " variant(s)"
+          << (c->spec.default_variant.empty() ? "" : "; default: " + esc(c->spec.default_variant))
+          << "; reference: " << esc(c->spec.reference.label) << ")</small></li>\n";
     h << "</ul>\n"
       << footer();
     writeFileAtomic((fs::path(dir) / "index.html").string(), h.str());
@@ -362,10 +375,11 @@ void writeInjuryTable(std::ostringstream& h, const CaseResult& r) {
     for (const auto& [name, unit] : peaks) h << "<th>upper neck " << label(name) << " [" << esc(unit) << "]<br><small>at [ms]</small></th>";
     if (first->injury.has_nij) h << "<th>N<sub>ij</sub> max<br><small>mode, at [ms]</small></th>";
     h << "</tr>\n";
-    for (const auto& v : r.variants) {
+    for (const VariantResult* vp : variantsDefaultFirst(r)) {
+        const VariantResult& v = *vp;
         if (!v.ok || !v.injury.present) continue;
         const InjuryOutputs& io = v.injury;
-        h << "<tr><td>" << esc(safeName(v.variant)) << "</td>";
+        h << "<tr><td>" << esc(safeName(v.variant)) << defaultMark(r.spec, v.variant) << "</td>";
         if (io.has_hic)
             h << "<td>" << num(io.hic15.hic, "{:.3g}") << "<br><small class=\"nowrap\">" << num(io.hic15.t1 * 1e3, "{:.1f}") << "-"
               << num(io.hic15.t2 * 1e3, "{:.1f}") << "</small></td><td>" << num(io.hic36.hic, "{:.3g}") << "<br><small class=\"nowrap\">"
@@ -409,7 +423,7 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
     h << pageHead(cs.title);
     h << "<p><a href=\"../index.html\">&larr; all cases</a></p>\n<h1>" << esc(cs.title) << "</h1>\n";
     h << "<table>" << kVerdictHeader;
-    for (const auto& v : r.variants) h << verdictRow(r, v, s, "#" + safeName(v.variant));
+    for (const VariantResult* v : variantsDefaultFirst(r)) h << verdictRow(r, *v, s, "#" + safeName(v->variant));
     h << "</table>\n";
     h << "<p>" << esc(cs.description) << "</p>\n<p>Source: <code>" << esc(cs.seed) << "</code>; model <code>"
       << esc(cs.model_file) << "</code>; <a href=\"result.json\">result.json</a></p>\n<ul>"
@@ -477,9 +491,11 @@ void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string&
           << badge(p.origin.kind) << "</td><td><small>" << esc(p.origin.source) << "</small></td></tr>\n";
     }
     h << "</table>\n";
-    for (const auto& v : r.variants) {
+    for (const VariantResult* vp : variantsDefaultFirst(r)) {
+        const VariantResult& v = *vp;
         const std::string vn = safeName(v.variant);
-        h << "<h2 id=\"" << esc(vn) << "\">" << esc(vn) << "</h2><p>" << esc(v.description) << "</p>\n";
+        h << "<h2 id=\"" << esc(vn) << "\">" << esc(vn) << defaultMark(cs, v.variant) << "</h2><p>" << esc(v.description)
+          << "</p>\n";
         if (v.equilibrium) h << "<p>Start: " << esc(v.equilibrium->describe()) << ".</p>\n";
         const Verdict d = calcVerdict(r, v);
         h << "<p class=\"" << esc(d.status) << "\"><b>" << esc(describeVerdictStatus(d.status)) << ":</b> "

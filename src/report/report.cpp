@@ -174,11 +174,12 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
         for (const auto& ch : cs.channels) {
             std::vector<std::pair<std::string, std::vector<double>>> curves;
             const std::vector<double>* t = nullptr;
-            for (const auto& v : r.variants) {
+            for (const VariantResult* vp : variantsDefaultFirst(r)) {  // the default first: the first colour, marked
+                const VariantResult& v = *vp;
                 if (!v.ok) continue;
                 std::vector<double> y;
                 for (double x : v.series.get(ch.name).values) y.push_back(toDisplay(x, ch.unit));
-                curves.push_back({safeName(v.variant), y});
+                curves.push_back({safeName(v.variant) + (isDefaultVariant(cs, v.variant) ? " (default)" : ""), y});
                 t = &v.series.t;
             }
             if (!t) continue;

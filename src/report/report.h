@@ -113,6 +113,8 @@ struct RunSummary {
 // DIR/index.html: the verdict table first (one row a variant), then the
 // contents; DIR/<case>/index.html: one page per case (definitions, model
 // parameters with their origins, variants as sections with anchors);
+// wherever a case's variants are listed, its default_variant comes first,
+// marked "(default)";
 // DIR/<case>/<variant>/<channel>.html: one page per plot with its numbers.
 void writeIndexHtml(const RunSummary& s, const std::string& dir);
 void writeCasePages(const CaseResult& r, const RunSummary& s, const std::string& dir);

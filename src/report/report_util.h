@@ -5,12 +5,14 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "io/units.h"
 #include "model/spec.h"
+#include "pipeline/run_case.h"
 
 namespace neckval::report_detail {
 
@@ -31,6 +33,24 @@ inline double r9(double v) {
 inline json num(double v) { return std::isfinite(v) ? json(r9(v)) : json(nullptr); }
 
 inline std::string safeName(const std::string& s) { return s.empty() ? "default" : s; }
+
+// Is `variant` the case's default ([case] default_variant; none when unset)?
+inline bool isDefaultVariant(const CaseSpec& cs, const std::string& variant) {
+    return !cs.default_variant.empty() && variant == cs.default_variant;
+}
+
+// The order the pages and the all-variants plots list a case's variants in:
+// the default first, then the others in the run's order (case.toml's
+// variants sorted by name, as the TOML reader's tables are, or the order
+// given to --variant).
+inline std::vector<const VariantResult*> variantsDefaultFirst(const CaseResult& r) {
+    std::vector<const VariantResult*> out;
+    for (const auto& v : r.variants)
+        if (isDefaultVariant(r.spec, v.variant)) out.push_back(&v);
+    for (const auto& v : r.variants)
+        if (!isDefaultVariant(r.spec, v.variant)) out.push_back(&v);
+    return out;
+}
 
 inline const ChannelSpec& channelOf(const CaseSpec& cs, const std::string& name) {
     for (const auto& c : cs.channels)

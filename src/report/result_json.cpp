@@ -98,6 +98,8 @@ json makeResultJson(const CaseResult& r) {
     json j;
     j["case"] = cs.id;
     j["title"] = cs.title;
+    // [case] default_variant: the variant simulate, sweep, diagnose and calibrate use without --variant (null: none set).
+    j["default_variant"] = cs.default_variant.empty() ? json(nullptr) : json(cs.default_variant);
     j["seed"] = cs.seed;
     j["model"] = {{"id", cs.model.id}, {"file", cs.model_file}, {"title", cs.model.title}};
     j["input"] = {{"file", cs.input.file}, {"column", cs.input.column}, {"provenance", provenanceJson(cs.input.origin)}, {"sign_convention", cs.input.sign_convention}};

@@ -30,3 +30,5 @@ add_dependencies(test_browser_report neckval)
 # --params and a variant's params key: result.json and the page name the set.
 neckval_add_test(test_param_set_cli test_param_set_cli.cpp LIBS neckval_io nlohmann_json::nlohmann_json)
 add_dependencies(test_param_set_cli neckval)
+# The pages and result.json say which variant is the case's default (in-process, BioSID, three variants).
+neckval_add_test(test_report_pages test_report_pages.cpp LIBS neckval_io neckval_report nlohmann_json::nlohmann_json)
