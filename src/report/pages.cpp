@@ -57,9 +57,10 @@ std::string safeName(const std::string& s) { return s.empty() ? "default" : s; }
 using report_detail::isDefaultVariant;
 using report_detail::variantsDefaultFirst;
 
-// Beside the name of the case's default variant ([case] default_variant).
-std::string defaultMark(const CaseSpec& cs, const std::string& variant) {
-    return isDefaultVariant(cs, variant) ? "&nbsp;<span class=\"default-variant\">(default)</span>" : "";
+// Beside the name (or a number) of the case's default variant ([case]
+// default_variant); `sep` " " lets a squeezed table cell wrap it under.
+std::string defaultMark(const CaseSpec& cs, const std::string& variant, const char* sep = "&nbsp;") {
+    return isDefaultVariant(cs, variant) ? sep + std::string("<span class=\"default-variant\">(default)</span>") : "";
 }
 double toDisplay(double si, const std::string& unit) { return si / parseUnit(unit).to_si; }
 
@@ -246,7 +247,7 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                             for (const auto& sc : v.scores)
                                 if (sc.channel == ch.name)
                                     cell = "<span class=\"" + esc(sc.iso.grade) + "\">" + num(sc.iso.total, "{:.3f}") + "</span>" +
-                                           defaultMark(c->spec, v.variant);
+                                           defaultMark(c->spec, v.variant, " ");
                     h << "<td>" << cell << "</td>";
                 }
                 h << "<td>" << runRange(c->ceiling, ch.name) << "</td></tr>\n";
@@ -276,7 +277,7 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                             const double pk = peakOf(v.series, chName, unit, c->spec.scoring);
                             const bool inside = n && pk >= lo && pk <= hi;
                             cell = "<span class=\"" + std::string(n ? (inside ? "pass" : "fail") : "") + "\">" + num(pk, "{:.4g}") + "</span>" +
-                                   defaultMark(c->spec, v.variant);
+                                   defaultMark(c->spec, v.variant, " ");
                         }
                     h << "<td>" << cell << "</td>";
                 }
