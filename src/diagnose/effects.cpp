@@ -179,6 +179,19 @@ std::vector<EffectInfo> makeCatalog() {
              }
          },
          ""});
+    // The smooth form (issue 15 item 4: hysteresis forms beyond one
+    // unloading slope): unloading and reloading on a power curve from the
+    // last peak to the origin, exponent 1 / ratio (ratio 1: the secant).
+    put({"hysteresis_smooth", "smooth unloading below loading (power curve)", "energy lost in the rubber or tissue, with no steep first unloading: the joint unloads and reloads along a curve (|th| / th_peak)^(1 / ratio) below its last peak", "a nine_parameter joint law", {param("ratio", "1", "1 / exponent of the unloading curve", 0.2, 0.95, false, 0.7, 1.0, Role::size)}, needsNineParameterLaw, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
+             for (const auto& j : nineParameterJoints(x)) {  // an optional law parameter: added, not set
+                 Param n;
+                 n.value.push_back(1.0 / v.at(0));
+                 n.unit = n.si_unit = "1";
+                 n.origin = {"derived", "effect hysteresis_smooth: power-curve unloading, exponent 1 / ratio"};
+                 out.model.params[j + ".unload_power"] = n;
+             }
+         },
+         ""});
     put({"quadratic_damping", "damping grows with speed (c2 v|v|)", "velocity-squared damping in the slip joint (seed 000 SPDAMP c2)", "a voigt_slip law", {param("c2", "N s^2/m^2", "quadratic viscous coefficient", 1.0, 1e4, true, NAN, 0.0, Role::size)}, [](const EffectContext& x) { return hasLawAt(x, "voigt_slip") ? "" : "no voigt_slip law (c2 v|v| needs a slip joint)"; }, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
              for (const auto& j : x.joints)
                  if (out.model.params.count(j + ".slip_c2"))

@@ -55,9 +55,19 @@ double calcNineUnloading(const NineParams& p, double th) {
     return sgn(th) * bilinear(std::abs(th), p.ku1, p.ku2, p.thu_break, p.thu_zero);
 }
 
+namespace {
+// The power form's loading branch: beyond the last peak on its side, or on the other side.
+bool onNinePowerLoading(double th, const HysteresisAnchor& an) {
+    return sgn(an.th) != sgn(th) || std::abs(th) >= std::abs(an.th);
+}
+}  // namespace
+
 double calcNineTorque(const NineParams& p, double th, double om, const HysteresisAnchor& an) {
     double elastic;
-    if (th * om >= 0) {
+    if (p.unload_power > 0) {
+        elastic = onNinePowerLoading(th, an) ? calcNineLoading(p, th)
+                                             : an.tau * std::pow(std::abs(th) / std::abs(an.th), p.unload_power);
+    } else if (th * om >= 0) {
         elastic = calcNineLoading(p, th);
     } else if (sgn(an.th) != sgn(th)) {
         // Unloading without a loading point on this side (e.g. released
@@ -85,6 +95,7 @@ double calcNineElasticEnergy(const NineParams& p, double th) {
 
 HysteresisAnchor updateNineAnchor(const NineParams& p, double th, double om,
                                   const HysteresisAnchor& a) {
+    if (p.unload_power > 0) return onNinePowerLoading(th, a) ? HysteresisAnchor{th, calcNineLoading(p, th)} : a;
     if (th * om >= 0) return {th, calcNineLoading(p, th)};
     return a;
 }
@@ -270,7 +281,9 @@ std::vector<JointLawInfo> makeJointLawTable() {
          {&NineParams::thu_break, "thu_break", "rad", "unloading break angle", true, Bd::positive},
          {&NineParams::thu_zero, "thu_zero", "rad", "angle where the unloading curve has zero torque", true, Bd::any},
          {&NineParams::kh, "kh", "N m/rad", "hysteresis slope from loading to unloading", true, Bd::non_negative, Ro::stiffness},
-         {&NineParams::c, "c", "N m s/rad", "viscous damping", true, Bd::non_negative, Ro::damping}});
+         {&NineParams::c, "c", "N m s/rad", "viscous damping", true, Bd::non_negative, Ro::damping},
+         {&NineParams::unload_power, "unload_power", "1",
+          "exponent of the power-curve unloading below the last peak (0: the kh line form)", false, Bd::non_negative}});
     {
         const auto u = nine.unpacker();
         JointLawInfo& n = nine.info;

@@ -54,11 +54,19 @@ double calcAtbFlexureElasticTorque(const AtbFlexureParams& p, double th);  // it
 // history: the caller keeps it (Simbody: an auto-update discrete variable
 // set at the end of every loading step).
 // Sim1 of seed 003 is kl1 = kl2 = ku1 = ku2, thu_zero = 0, c = 0: elastic.
+// Power-curve form (unload_power n > 0; not seed 003's: a smooth unloading
+// with no linear slope, issue 15's "hysteresis forms beyond one unloading
+// slope"): below the last peak th_a on its side the torque is
+// L(th_a) (|th| / |th_a|)^n, on unloading and on reloading alike (no jump),
+// L beyond the peak or on the other side; ku1, ku2, thu_*, kh unused. The
+// loop it closes dissipates int (L - power curve) per cycle; n = 1 is the
+// secant (no loss for a linear L).
 struct NineParams {
     double kl1 = 0, kl2 = 0, thl_break = 1e9;                // N m/rad, rad
     double ku1 = 0, ku2 = 0, thu_break = 1e9, thu_zero = 0;  // N m/rad, rad
     double kh = 0;                                           // N m/rad
     double c = 0;                                            // N m s/rad
+    double unload_power = 0;                                 // 1, 0: the kh line form
 };
 struct HysteresisAnchor {
     double th = 0, tau = 0;

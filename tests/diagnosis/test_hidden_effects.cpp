@@ -104,7 +104,8 @@ void checkOutcome(const truth::TrialOutcome& o, const std::string& rerun, const 
 // mass, centre and inertia), time_offset as the integrated response read
 // at t - dt, hysteresis with its own per-step anchor (the truth's
 // "differs" string, printed, says each); draws 6 and 7 effect-free (sim2
-// as the case has it, only the noise and the solver differ).
+// as the case has it, only the noise and the solver differ); draw 8 the
+// smooth (power-curve) hysteresis, in the catalog since stop 24.
 // Measured miss (seed 94718, 2026-12-24): draw 7, effect-free with lab
 // noise at 26.5 dB, AR(1) 3.1 ms, CFC 60, jitter 50 us, offset 1.1 %, read
 // `unexplained` (confidence 0): no effect named (asserted), but not the
@@ -115,7 +116,7 @@ struct BiosidDraw {
     const char* mechanism;
     const char* knownMiss;
 };
-const BiosidDraw kBiosid[] = {{"stiffness_decay", ""}, {"damping_ramp", ""}, {"upper_joint_compliance", ""}, {"added_head_mass", ""}, {"time_offset", ""}, {"hysteresis", ""}, {"none", ""}, {"none", "none_verdict"}};
+const BiosidDraw kBiosid[] = {{"stiffness_decay", ""}, {"damping_ramp", ""}, {"upper_joint_compliance", ""}, {"added_head_mass", ""}, {"time_offset", ""}, {"hysteresis", ""}, {"none", ""}, {"none", "none_verdict"}, {"hysteresis_smooth", ""}};
 
 class HiddenEffect : public ::testing::TestWithParam<int> {};
 
@@ -132,7 +133,7 @@ TEST_P(HiddenEffect, DiagnosisNamesTheHiddenEffect) {
                  kBiosid[i].knownMiss);
 }
 
-INSTANTIATE_TEST_SUITE_P(BiosidDraws, HiddenEffect, ::testing::Range(0, 8));
+INSTANTIATE_TEST_SUITE_P(BiosidDraws, HiddenEffect, ::testing::Range(0, 9));
 
 // VDT draws, diagnosed on the channels the cases' source measured (L7:
 // head z acceleration; B9: head z, x and forward rotation). Two effects

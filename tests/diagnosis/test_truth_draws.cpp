@@ -7,8 +7,8 @@
 // fixed-step RK4 (h = 10 us) instead of Simbody's rk-merson at accuracy
 // 1e-5; an added head mass is a second particle in the equations, not a
 // recombined mass/centre/inertia; hysteresis keeps its anchor per 10 us
-// step, not per Simbody step; "hysteresis_smooth" is another law form
-// (power-curve unloading); the out-of-catalog mechanisms (Coulomb friction,
+// step, not per Simbody step (both hysteresis forms, the linear-slope one
+// and the power-curve "hysteresis_smooth"); the out-of-catalog mechanisms (Coulomb friction,
 // a stop on HN, v|v| damping on the pins, a head inertia change) have no
 // catalog effect at all (truth/draw.cpp states each).
 //
@@ -56,6 +56,7 @@ TEST(IndependentTruth, SameFormMechanismsAgreeWithTheCatalog) {
         {"in_catalog", "damping_ramp", "", {{"factor", 4}, {"t0", 100}}, ""},
         {"in_catalog", "bilinear_stiffness", "", {{"ratio", 4}, {"break", 30}}, ""},
         {"in_catalog", "hysteresis", "", {{"ratio", 0.6}}, ""},
+        {"in_catalog", "hysteresis_smooth", "", {{"ratio", 0.6}}, ""},
         {"in_catalog", "added_head_mass", "", {{"mass", 1.0}, {"dx", 20}}, ""},
         {"in_catalog", "time_offset", "", {{"dt", 4}}, ""},
         {"in_catalog", "upper_joint_compliance", "", {{"factor", 0.5}}, ""},
@@ -69,9 +70,9 @@ TEST(IndependentTruth, SameFormMechanismsAgreeWithTheCatalog) {
         EXPECT_LT(dHp, 0.2 * kDeg) << m.id;
         EXPECT_LT(dHn, 0.02 * pk) << m.id;
     }
-    // The other hysteresis form is meant to differ: not the catalog's at any
-    // one ratio (here the same 0.6), by more than the noise of 30 dB (3 %).
-    const Mechanism smooth{"in_catalog", "hysteresis_smooth", "hysteresis", {{"ratio", 0.6}}, ""};
+    // The two hysteresis forms differ: the smooth truth is not the linear
+    // form's at the same ratio 0.6, by more than the noise of 30 dB (3 %).
+    const Mechanism smooth{"in_catalog", "hysteresis_smooth", "hysteresis_smooth", {{"ratio", 0.6}}, ""};
     const Mechanism lin{"in_catalog", "hysteresis", "hysteresis", {{"ratio", 0.6}}, ""};
     EXPECT_GT(calcRmsChange(solveBiosid(drive, smooth), simulateCatalog(biosid(), drive, lin)), 0.03);
 }

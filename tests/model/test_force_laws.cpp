@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "model/force_laws.h"
@@ -332,6 +333,19 @@ TEST(NineParameter, UnloadingCurveNotThroughOriginSim4) {
     EXPECT_NEAR(calcNineTorque(p, 20 * kDeg, 1e-3, a), 50.0 + p.c * 1e-3, kTolNm);
 }
 
+// The work in (loading 0 -> ta from a fresh anchor) and back (unloading
+// ta -> 0 from the anchor a) by the midpoint rule on 400000 intervals.
+std::pair<double, double> loopWork(const NineParams& p, double ta, const HysteresisAnchor& a) {
+    const int n = 400000;
+    double wIn = 0, wBack = 0;
+    for (int i = 0; i < n; ++i) {
+        const double m = (i + 0.5) * ta / n;
+        wIn += calcNineTorque(p, m, 1.0, {}) * ta / n;
+        wBack += calcNineTorque(p, m, -1.0, a) * ta / n;
+    }
+    return {wIn, wBack};
+}
+
 TEST(NineParameter, HysteresisLoopDissipatesTheAreaBetweenThePaths) {
     // sim3 without viscosity: load 0 -> 40 deg, unload 40 -> 0 deg.
     NineParams p = sim3();
@@ -343,18 +357,46 @@ TEST(NineParameter, HysteresisLoopDissipatesTheAreaBetweenThePaths) {
     const double in = 0.5 * p.kl1 * ta * ta;
     const double back = 0.5 * p.ku1 * thStar * thStar +
                         (a.tau * (ta - thStar) - 0.5 * p.kh * (ta - thStar) * (ta - thStar));
-    const int n = 400000;
-    double wIn = 0, wBack = 0;
-    for (int i = 0; i < n; ++i) {
-        const double m = (i + 0.5) * ta / n;
-        wIn += calcNineTorque(p, m, 1.0, {}) * ta / n;
-        wBack += calcNineTorque(p, m, -1.0, a) * ta / n;
-    }
+    const auto [wIn, wBack] = loopWork(p, ta, a);
     // Midpoint rule is exact on linear pieces; the kink at th* costs
     // ~ kh h^2 with h = 1.7e-6 rad: < 1e-9 J.
     EXPECT_NEAR(wIn, in, 1e-9);
     EXPECT_NEAR(wBack, back, 1e-9);
     EXPECT_GT(in - back, 0.1);  // J: the loop dissipates (about 6.6 J here)
+}
+
+// The power-curve form (unload_power n): below the last peak on its side
+// tau = L(th_a) (|th| / |th_a|)^n on unloading and reloading alike; L and
+// a moving anchor beyond the peak or on the other side. Hand values on
+// sim3's linear loading (2.5 N m/deg) with n = 2: anchor 40 deg / 100 N m;
+// at 20 deg 100 (1/2)^2 = 25 N m either way. The loop 0 -> 40 -> 0 deg
+// dissipates int L - int L(th_a) (th / th_a)^2 = kl ta^2 (1/2 - 1/3); n = 1
+// (the secant of a linear L) dissipates nothing.
+TEST(NineParameter, PowerFormUnloadsAndReloadsOnTheCurveBelowThePeak) {
+    NineParams p = sim3();
+    p.c = 0;
+    p.unload_power = 2;
+    const HysteresisAnchor a = updateNineAnchor(p, 40 * kDeg, 1.0, {});
+    EXPECT_NEAR(a.tau, 100.0, kTolNm);
+    EXPECT_NEAR(calcNineTorque(p, 20 * kDeg, -1.0, a), 25.0, kTolNm);  // unloading
+    EXPECT_NEAR(calcNineTorque(p, 20 * kDeg, 1.0, a), 25.0, kTolNm);   // reloading: the same curve
+    const HysteresisAnchor below = updateNineAnchor(p, 30 * kDeg, 1.0, a);
+    EXPECT_EQ(below.th, a.th);                                         // reloading below the peak leaves the anchor
+    EXPECT_NEAR(calcNineTorque(p, 45 * kDeg, 1.0, a), 112.5, kTolNm);  // beyond the peak: L
+    EXPECT_NEAR(updateNineAnchor(p, 45 * kDeg, 1.0, a).th, 45 * kDeg, 1e-15);
+    EXPECT_NEAR(calcNineTorque(p, -10 * kDeg, -1.0, a), -25.0, kTolNm);  // the other side: L
+    EXPECT_NEAR(updateNineAnchor(p, -10 * kDeg, -1.0, a).th, -10 * kDeg, 1e-15);
+    // The viscous term adds as in the line form.
+    NineParams pc = p;
+    pc.c = 0.049 / kDeg;
+    EXPECT_NEAR(calcNineTorque(pc, 20 * kDeg, -100 * kDeg, a), 25.0 - 4.9, kTolNm);
+    // Loop work by the midpoint rule (smooth integrand: error ~ h^2, < 1e-9 J).
+    const double ta = 40 * kDeg;
+    for (const double n : {2.0, 1.0}) {
+        p.unload_power = n;
+        const auto [wIn, wBack] = loopWork(p, ta, a);
+        EXPECT_NEAR(wIn - wBack, p.kl1 * ta * ta * (0.5 - 1.0 / (n + 1)), 1e-9) << "n " << n;
+    }
 }
 
 TEST(NineParameter, OddSymmetry) {
@@ -460,7 +502,7 @@ TEST(DampedSingleDof, AtbLinearWithViscousMatchesClosedForm) {
 }
 
 TEST(LawParamInfo, KnownTypesAndUnknownType) {
-    EXPECT_EQ(lawParamInfo("nine_parameter").size(), 9u);
+    EXPECT_EQ(lawParamInfo("nine_parameter").size(), 10u);  // seed 003's nine and the power-curve form's exponent
     EXPECT_EQ(lawParamInfo("atb_flexure").size(), 9u);
     EXPECT_THROW(lawParamInfo("maxwell"), std::invalid_argument);
 }

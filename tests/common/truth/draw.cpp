@@ -35,10 +35,9 @@ Mechanism makeMechanism(const std::string& id, std::mt19937_64& g, const Trace& 
         m.params = {{"ratio", uni(g, 0.2, 0.95)}};
         d = "unloading curve r L, left along an 8 k1 line from the last loading point (own anchor update per step)";
     } else if (id == "hysteresis_smooth") {
-        m.expected = "hysteresis";
         m.params = {{"ratio", uni(g, 0.2, 0.95)}};
-        d = "a DIFFERENT hysteresis form: unloading and reloading on a power curve (|th| / th_peak)^(1 / r) "
-            "below the last peak, no linear unloading slope";
+        d = "the smooth hysteresis form: unloading and reloading on a power curve (|th| / th_peak)^(1 / r) "
+            "below the last peak, no linear unloading slope (in the catalog since stop 24; own anchor update per step)";
     } else if (id == "added_head_mass") {
         m.params = {{"mass", logUni(g, 0.05, 2)}, {"dx", uni(g, -50, 50)}};
         d = "a second particle on the head's x axis (the equations' mass sums), not a recombined mass, centre and inertia";
