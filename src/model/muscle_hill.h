@@ -60,7 +60,8 @@
 // Limits: L_opt is the muscle's length in the nominal (X-ray) posture (no
 // source gives the cervical fibre lengths of this model); one excitation for
 // all 30 muscles (no per-muscle recruitment; feedback only through the
-// stretch reflex above, when its gain is not 0); Thelen's
+// stretch reflex above and the vestibular drive below, when their gains are
+// not 0); Thelen's
 // activation-dependent time constants (tau (0.5 + 1.5 a)) are dropped for the
 // plain first-order law (its step response is the exponential); a is not
 // bounded below (Thelen/OpenSim keep a >= 0.01; a bracing of 0 gives a = 0).
