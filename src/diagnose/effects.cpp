@@ -136,6 +136,14 @@ EffectParam param(std::string name, std::string unit, std::string meaning, doubl
 }
 
 void setLaw(ModelSpec& m, const std::string& p, double v, const std::string& why) { m.setParam(p, v, {"derived", why}); }
+// A law parameter the base model does not have (an added law's, an optional one): added, not set.
+void addLawParam(ModelSpec& m, const std::string& p, double v, const std::string& si_unit, const std::string& why) {
+    Param x;
+    x.value.push_back(v);
+    x.unit = x.si_unit = si_unit;
+    x.origin = {"derived", why};
+    m.params[p] = x;
+}
 
 std::vector<EffectInfo> makeCatalog() {
     std::vector<EffectInfo> cat;
@@ -183,13 +191,9 @@ std::vector<EffectInfo> makeCatalog() {
     // unloading slope): unloading and reloading on a power curve from the
     // last peak to the origin, exponent 1 / ratio (ratio 1: the secant).
     put({"hysteresis_smooth", "smooth unloading below loading (power curve)", "energy lost in the rubber or tissue, with no steep first unloading: the joint unloads and reloads along a curve (|th| / th_peak)^(1 / ratio) below its last peak", "a nine_parameter joint law", {param("ratio", "1", "1 / exponent of the unloading curve", 0.2, 0.95, false, 0.7, 1.0, Role::size)}, needsNineParameterLaw, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
-             for (const auto& j : nineParameterJoints(x)) {  // an optional law parameter: added, not set
-                 Param n;
-                 n.value.push_back(1.0 / v.at(0));
-                 n.unit = n.si_unit = "1";
-                 n.origin = {"derived", "effect hysteresis_smooth: power-curve unloading, exponent 1 / ratio"};
-                 out.model.params[j + ".unload_power"] = n;
-             }
+             for (const auto& j : nineParameterJoints(x))
+                 addLawParam(out.model, j + ".unload_power", 1.0 / v.at(0), "1",
+                             "effect hysteresis_smooth: power-curve unloading, exponent 1 / ratio");
          },
          ""});
     put({"quadratic_damping", "damping grows with speed (c2 v|v|)", "velocity-squared damping in the slip joint (seed 000 SPDAMP c2)", "a voigt_slip law", {param("c2", "N s^2/m^2", "quadratic viscous coefficient", 1.0, 1e4, true, NAN, 0.0, Role::size)}, [](const EffectContext& x) { return hasLawAt(x, "voigt_slip") ? "" : "no voigt_slip law (c2 v|v| needs a slip joint)"; }, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
@@ -203,11 +207,7 @@ std::vector<EffectInfo> makeCatalog() {
     put({"rotational_quadratic_damping", "rotational damping grows with speed (c2 om|om|)", "velocity-squared damping at a pin joint: resistance that grows with the rate of bending (the rotational form of seed 000's SPDAMP c2)", "a rotation joint law with damping", {param("c2", "N m s^2/rad^2", "quadratic viscous coefficient", 1e-3, 1e4, true, NAN, 0.0, Role::size)}, [](const EffectContext& x) { return dampedRotationJoints(x).empty() ? "no rotation joint law with damping" : ""; }, nullptr, [](const EffectContext& x, const std::vector<double>& v, EffectedModel& out) {
              for (const auto& [j, coordinate] : dampedRotationJoints(x)) {
                  out.model.laws.push_back({j, "quadratic_rotational_damping", coordinate});
-                 Param c2;
-                 c2.value = {v.at(0)};
-                 c2.unit = c2.si_unit = "N m s^2/rad^2";
-                 c2.origin = {"derived", "effect rotational_quadratic_damping"};
-                 out.model.params[j + ".rot_c2"] = c2;
+                 addLawParam(out.model, j + ".rot_c2", v.at(0), "N m s^2/rad^2", "effect rotational_quadratic_damping");
              } }, ""});
     put({"added_head_mass", "extra mass on the head (helmet, goggles)", "the head carries mass the model lacks, shifting its centre of gravity", "a head body", {param("mass", "kg", "added mass", 0.05, 2.0, true, 0.5, 0.0, Role::size), param("dx", "mm", "its offset from the head cg along the head's x axis", -50.0, 50.0, false, 0.0, NAN, Role::shape)}, [](const EffectContext& x) {
              bool found = false;

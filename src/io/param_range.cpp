@@ -1,6 +1,7 @@
 #include "io/param_range.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "model/force_laws.h"
@@ -45,9 +46,9 @@ std::string paramRangeProblem(const ModelSpec& m, const std::string& name, const
             return "must be a whole number >= 1 (" + p + ")";
         if ((p == "vestibular_gain" || p == "vestibular_threshold") && !all([](double x) { return x >= 0; }))
             return "must be >= 0 (" + p + (p == "vestibular_gain" ? "; 0 = off)" : ")");
-        if (p != "enabled" && p != "bracing" && p != "reflex" && p != "onset" && p != "delay" && p != "stretch_gain" &&
-            p != "stretch_threshold" && p != "vestibular_gain" && p != "vestibular_threshold" &&
-            !all([](double x) { return x > 0; }))
+        static const std::set<std::string> kMayBeZero = {"enabled", "bracing", "reflex", "onset", "delay", "stretch_gain",
+                                                         "stretch_threshold", "vestibular_gain", "vestibular_threshold"};
+        if (!kMayBeZero.count(p) && !all([](double x) { return x > 0; }))
             return "must be > 0 (" + p + ")";
     }
     if (owner.rfind("muscle.", 0) == 0 && p == "area" && !all([](double x) { return x > 0; }))

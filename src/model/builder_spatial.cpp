@@ -133,13 +133,19 @@ struct SpatialParts::Data {
         for (int k = 0; k < nVestibularStates(); ++k) y[static_cast<size_t>(k)] = z[vStart() + k];
     }
     // The open-loop excitation plus the vestibular drive (clipped to [0, 1]):
-    // what every muscle gets before its own stretch reflex.
-    double commonExcitation(const State& s) const {
-        const double u = calcExcitation(excitation, s.getTime());
+    // what every muscle gets before its own stretch reflex. With zdot, also
+    // the drive's chain rates there (one read of its inputs for both).
+    double commonExcitation(const State& s, Vector* zdot = nullptr) const {
+        const double u = calcExcitation(excitation, s.getTime());  // in [0, 1]
         if (vestibular.gain == 0) return u;
         double v[3];
         std::vector<double> y;
         vestibularInputs(s, v, y);
+        if (zdot) {
+            std::vector<double> ydot(y.size());
+            calcVestibularRates(vestibular, v, y.data(), ydot.data());
+            for (size_t k = 0; k < ydot.size(); ++k) (*zdot)[vStart() + static_cast<int>(k)] = ydot[k];
+        }
         return std::min(1.0, u + calcVestibularExcitation(vestibular, calcVestibularSignal(vestibular, v, y.data())));
     }
     // Passive plus (if active) contractile tension of muscle i [N].
@@ -188,8 +194,8 @@ public:
     }
     void realizeAcceleration(const State& s) const override {
         if (!d_->active) return;
-        const double u = d_->commonExcitation(s);
         Vector& zdot = d_->forces->updZDot(s);
+        const double u = d_->commonExcitation(s, &zdot);
         const Vector& z = d_->forces->getZ(s);
         const int N = static_cast<int>(d_->muscles.size()), n = d_->reflex.stages;
         std::vector<double> y(static_cast<size_t>(n)), ydot(static_cast<size_t>(n));  // (a Vector's elements may be strided)
@@ -205,13 +211,6 @@ public:
                 ui = calcReflexExcitation(d_->reflex, u, y.back());
             }
             zdot[d_->zStart + i] = calcActivationRate(d_->hill, ui, d_->activation(s, static_cast<size_t>(i)));
-        }
-        if (d_->vestibular.gain != 0) {
-            double v[3];
-            std::vector<double> yv, yvdot(static_cast<size_t>(d_->nVestibularStates()));
-            d_->vestibularInputs(s, v, yv);
-            calcVestibularRates(d_->vestibular, v, yv.data(), yvdot.data());
-            for (int k = 0; k < d_->nVestibularStates(); ++k) zdot[d_->vStart() + k] = yvdot[static_cast<size_t>(k)];
         }
     }
     // Reported through SpatialParts::calcElasticEnergy (SimbodyModel::calcEnergy).
