@@ -10,8 +10,10 @@
 // And the issue's head-rotation criterion: the 15 g peak inside the runs'
 // range (met); the 12 g peak below the runs' range (NOT met: the ...Conflict
 // test asserts our number so the README's cannot go stale). The same on
-// variant calibrated (a chin-chest / end-of-range stop added and
-// refitted on 15 g): lag and 15 g met, 12 g still below the runs.
+// variant calibrated_stop (a chin-chest / end-of-range stop added and
+// refitted on 15 g): lag and 15 g met, 12 g still below the runs. And on
+// variant calibrated (since stop 25: calibrated_stop's model on the
+// measured T1 z and rotation, refitted on 15 g): every criterion met.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -42,6 +44,8 @@ struct LagRun {
     Series model;
     CsvTable mean;
     std::vector<CsvTable> runs;
+    std::vector<ChannelScore> scores;         // against the mean of the runs
+    std::vector<RunChannelScore> run_scores;  // against each run (the mean pulse)
 };
 const LagRun& lagRun(const std::string& caseId, const std::string& variant = "calibrated_lag") {
     static std::map<std::string, LagRun> cache;
@@ -51,7 +55,8 @@ const LagRun& lagRun(const std::string& caseId, const std::string& variant = "ca
     const CaseSpec cs = loadCase(kSrc + "/cases/" + caseId);
     const auto r = runCases({{cs, {variant}}}, 1).front();
     EXPECT_TRUE(r.variants.front().ok) << caseId << " " << variant;
-    return cache[key] = LagRun{r.variants.front().series, r.reference, r.runs};
+    const VariantResult& v = r.variants.front();
+    return cache[key] = LagRun{v.series, r.reference, r.runs, v.scores, v.run_scores};
 }
 
 Peak modelPeak(const std::string& caseId, const std::string& ch, const std::string& variant = "calibrated_lag") {
@@ -111,14 +116,15 @@ TEST(NbdlHeadLag, HeadRotationPeakBelowTheRunsAt12gConflict) {
 }
 
 // Issue 14, the rotation that saturates with severity (README "The head
-// rotation range limit"): variant calibrated, calibrated_lag's model
+// rotation range limit"): variant calibrated_stop (calibrated in stops
+// 23-24), calibrated_lag's model
 // plus a unilateral stop on the head's flexion relative to T1 (chin-chest
 // contact / end of the flexion range, law rotational_stop), all eight
 // parameters fitted on the 15 g runs LX1635-37 only
 // (params/nbdl-frontal-stop.toml). The lag criterion still holds at both
 // severities (ours: 27.0 deg at 105.0 ms, 23.7 deg at 110.0 ms).
-TEST(NbdlHeadRotationStop, LagReproducedAt15g) { expectLagReproduced("nbdl-frontal-15g", "calibrated"); }
-TEST(NbdlHeadRotationStop, LagReproducedAt12gNeverFitted) { expectLagReproduced("nbdl-frontal-12g", "calibrated"); }
+TEST(NbdlHeadRotationStop, LagReproducedAt15g) { expectLagReproduced("nbdl-frontal-15g", "calibrated_stop"); }
+TEST(NbdlHeadRotationStop, LagReproducedAt12gNeverFitted) { expectLagReproduced("nbdl-frontal-12g", "calibrated_stop"); }
 
 // 15 g: the head rotation peak (84.2 deg) inside the runs' peaks (80.8-93.5
 // deg), and the stop carries it: it closes after the lag peak (at 156.5 ms
@@ -128,15 +134,15 @@ TEST(NbdlHeadRotationStop, LagReproducedAt12gNeverFitted) { expectLagReproduced(
 TEST(NbdlHeadRotationStop, PeakInsideTheRunsAt15gAndTheStopCarriesIt) {
     const std::string c = "nbdl-frontal-15g";
     const auto [lo, hi] = runPeakRange(c);
-    const double p = modelPeak(c, "head_rot_y", "calibrated").value;
+    const double p = modelPeak(c, "head_rot_y", "calibrated_stop").value;
     EXPECT_GT(p, lo) << p / kDeg << " deg";
     EXPECT_LT(p, hi) << p / kDeg << " deg";
-    const Series& s = lagRun(c, "calibrated").model;
+    const Series& s = lagRun(c, "calibrated_stop").model;
     const auto& m = s.get("chin_chest_moment").values;
     double closing = INFINITY;
     for (size_t k = 0; k < s.t.size(); ++k)
         if (m[k] > 1e-3 && s.t[k] < closing) closing = s.t[k];  // 1 mN m: above the output's round-off
-    EXPECT_GT(closing, modelPeak(c, "head_lag", "calibrated").time + 30 * kMs) << closing / kMs << " ms";
+    EXPECT_GT(closing, modelPeak(c, "head_lag", "calibrated_stop").time + 30 * kMs) << closing / kMs << " ms";
     EXPECT_GT(peakOf(s.t, m).value, 5.0);
 }
 
@@ -149,10 +155,10 @@ TEST(NbdlHeadRotationStop, PeakInsideTheRunsAt15gAndTheStopCarriesIt) {
 // fails if the model reaches the runs or comes within 2 deg of them.
 TEST(NbdlHeadRotationStop, PeakBelowTheRunsAt12gConflict) {
     const std::string c = "nbdl-frontal-12g";
-    ASSERT_EQ(lagRun(c, "calibrated").runs.size(), 10u);
-    const double p = modelPeak(c, "head_rot_y", "calibrated").value;
+    ASSERT_EQ(lagRun(c, "calibrated_stop").runs.size(), 10u);
+    const double p = modelPeak(c, "head_rot_y", "calibrated_stop").value;
     EXPECT_LT(p, runPeakRange(c).first - 2 * kDeg) << p / kDeg << " deg";
-    const Series& s = lagRun(c, "calibrated").model;
+    const Series& s = lagRun(c, "calibrated_stop").model;
     EXPECT_LT(peakOf(s.t, s.get("chin_chest_moment").values).value, 1e-3);  // N m: open over 0-200 ms
 }
 
@@ -171,6 +177,88 @@ TEST(NbdlVestibularDrive, PeakBelowTheRunsAt12gConflict) {
     const std::string c = "nbdl-frontal-12g";
     const double p = modelPeak(c, "head_rot_y", "calibrated_vestibular").value;
     EXPECT_LT(p, runPeakRange(c).first - 2 * kDeg) << p / kDeg << " deg";
+}
+
+// Stop 25 (15 g README "The range limit on a turning T1"): variant
+// calibrated, calibrated_stop's model with the base driven by the measured
+// T1 z and rotation about the T1 origin, all eight parameters refitted on
+// the 15 g runs LX1635-37 only (params/nbdl-frontal-t1stop.toml). The
+// volunteers' head turns at most 69.8 deg (15 g) and 70.3 deg (12 g)
+// relative to T1 (the mean curves' head_rot_y minus T1 rotation): the T1 rotation
+// carries the lab peaks' difference. Issue 14's criteria, each asserted.
+TEST(NbdlTurningT1, LagReproducedAtBothSeverities) {
+    expectLagReproduced("nbdl-frontal-15g", "calibrated");  // 27.2 deg at 103.5 ms
+    expectLagReproduced("nbdl-frontal-12g", "calibrated");  // 22.1 deg at 108.0 ms, never fitted
+}
+
+// The head rotation peak inside the runs' peaks at both severities (15 g
+// 92.9 deg in 80.8-93.5; 12 g 76.5 deg in 71.6-98.2, never fitted). The
+// 15 g margin is thin (0.6 deg): the peak moves < 0.1 deg with the
+// integrator's accuracy, but two other local minima of the same fit
+// (objective 0.683 and 0.688 against the shipped 0.679) put it at 95.7-95.9
+// deg, outside (README). So this asserts the shipped set, not the model.
+TEST(NbdlTurningT1, PeakInsideTheRunsAtBothSeverities) {
+    for (const std::string c : {"nbdl-frontal-15g", "nbdl-frontal-12g"}) {
+        const auto [lo, hi] = runPeakRange(c);
+        const double p = modelPeak(c, "head_rot_y", "calibrated").value;
+        EXPECT_GT(p, lo) << c << ": " << p / kDeg << " deg";
+        EXPECT_LT(p, hi) << c << ": " << p / kDeg << " deg";
+    }
+}
+
+// At 15 g the stop carries the peak (closes after the lag peak, pushes back
+// with 44.9 N m at 178.5 ms); at 12 g the head only just reaches it (closes
+// at 192.5 ms, 2.5 ms before the 195 ms peak, 3.7 N m at the peak): the
+// 12 g peak is the mid-range neck's on the turning base, ended by the
+// limit. Bounds: closing within 15 ms before the 12 g peak, under 10 N m
+// there (a touch: the 15 g contact is 12x that).
+Peak firstClosing(const Series& s) {
+    const auto& m = s.get("chin_chest_moment").values;
+    for (size_t k = 0; k < s.t.size(); ++k)
+        if (m[k] > 1e-3) return {m[k], s.t[k]};  // 1 mN m: above round-off
+    return {0, INFINITY};
+}
+TEST(NbdlTurningT1, TheStopCarriesThe15gPeakAndEndsThe12g) {
+    const Series& s15 = lagRun("nbdl-frontal-15g", "calibrated").model;
+    EXPECT_GT(firstClosing(s15).time, modelPeak("nbdl-frontal-15g", "head_lag", "calibrated").time + 30 * kMs);
+    EXPECT_GT(peakOf(s15.t, s15.get("chin_chest_moment").values).value, 5.0);  // N m (head weight: 1.08 N m)
+    const Series& s12 = lagRun("nbdl-frontal-12g", "calibrated").model;
+    const Peak rot12 = modelPeak("nbdl-frontal-12g", "head_rot_y", "calibrated");
+    const double closing = firstClosing(s12).time;
+    EXPECT_LE(closing, rot12.time) << closing / kMs << " ms";
+    EXPECT_GT(closing, rot12.time - 15 * kMs) << closing / kMs << " ms";
+    double atPeak = 0;  // N m, the stop moment at the 12 g peak
+    for (size_t k = 0; k < s12.t.size(); ++k)
+        if (std::abs(s12.t[k] - rot12.time) < 1e-9) atPeak = s12.get("chin_chest_moment").values[k];
+    EXPECT_LT(atPeak, 10.0);
+}
+
+// Issue 14's R criteria: the mean ISO/TS 18571 R over the six head
+// channels (0-200 ms) at least 0.82 on each 15 g run not fitted (LX1638
+// 0.824, LX1639 0.872) and at least 0.80 at 12 g against the mean (0.838;
+// its ten runs 0.809 on average).
+const std::vector<std::string> kSixHeadChannels = {"head_accel_x", "head_accel_z", "head_angaccel_y",
+                                                   "head_disp_x", "head_disp_z", "head_rot_y"};
+double sixChannelR(const LagRun& r, const std::string& run) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& c : kSixHeadChannels) {
+        if (run.empty()) {
+            for (const auto& sc : r.scores)
+                if (sc.channel == c) sum += sc.iso.total, ++n;
+        } else {
+            for (const auto& rs : r.run_scores)
+                if (rs.channel == c && rs.run == run) sum += rs.r, ++n;
+        }
+    }
+    EXPECT_EQ(n, 6) << run;
+    return n ? sum / n : 0;
+}
+TEST(NbdlTurningT1, HeldOutRunsAndTheOtherSeverityMeetTheIssuesR) {
+    const LagRun& r15 = lagRun("nbdl-frontal-15g", "calibrated");
+    EXPECT_GE(sixChannelR(r15, "LX1638"), 0.82);
+    EXPECT_GE(sixChannelR(r15, "LX1639"), 0.82);
+    EXPECT_GE(sixChannelR(lagRun("nbdl-frontal-12g", "calibrated"), ""), 0.80);
 }
 
 }  // namespace

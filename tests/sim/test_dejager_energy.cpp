@@ -249,13 +249,17 @@ TEST(DejagerModel, EnergyBalanceTwistWithTheHeadHeld) {
 }
 
 // The chin-chest stop (law rotational_stop between the head and T1, variant
-// calibrated: params/nbdl-frontal-stop.toml, active muscles, gravity
-// equilibrium) closes at 156.5 ms: 0-190 ms so that the balance sees it
-// loaded. The stop's torque is the generalized force of the head's
-// rotation relative to T1 (model/builder.cpp) and its elastic energy and
+// calibrated: params/nbdl-frontal-t1stop.toml, active muscles, gravity
+// equilibrium, the base driven by the measured T1 x, z and rotation) closes
+// at 158 ms: 0-190 ms so that the balance sees it loaded (44.9 N m at 178.5
+// ms). The stop's torque is the generalized force of the head's rotation
+// relative to T1 (model/builder.cpp) and its elastic energy and
 // Hunt-Crossley dissipation are in calcEnergy, else the balance drifts by
-// the contact's work (its peak moment ~21 N m over ~0.07 rad: ~0.7 J stored,
-// far above the 1e-3 J tolerance).
+// the contact's work (~45 N m over ~0.08 rad: ~2 J, far above the
+// 1e-3 J tolerance). The motion work counts the base's prescribed rotation
+// and z slide too: the neck's moment on the turning T1 (up to ~90 N m over
+// 0.37 rad) would leave tens of J unbalanced if it did not.
+// Measured 2026-12-25: drift 6.3e-5 J at 88.5 ms.
 TEST(DejagerModel, EnergyBalanceFrontalWithTheChinChestStop) {
     const CaseSpec cs = frontal();
     ChannelSpec stop = channel("contact_moment", "chin_chest", "");
@@ -266,7 +270,9 @@ TEST(DejagerModel, EnergyBalanceFrontalWithTheChinChestStop) {
     EXPECT_GT(b.max_watched, 5.0);  // N m: the stop is engaged (not vacuous)
 }
 
-// The stretch reflex on (model/muscle_hill.h): variant calibrated with a
+// The stretch reflex on (model/muscle_hill.h): variant calibrated_stop
+// (a reflex step of 0.69: calibrated's 0.905 would leave the excitation
+// test below vacuous) with a
 // length-feedback gain of 5 (25 ms latency, 4 stages), 0-190 ms. The reflex
 // changes only the activations (z-states), and the contractile power counts
 // the activation whatever drives it, so the same balance must close to the
@@ -281,7 +287,7 @@ TEST(DejagerModel, EnergyBalanceFrontalWithTheChinChestStop) {
 // scaled by 0.98 with the reflex on drifts 0.43 J and fails.
 TEST(DejagerModel, EnergyBalanceFrontalWithTheStretchReflex) {
     const CaseSpec cs = frontal();
-    ModelSpec spec = cs.modelFor("calibrated");
+    ModelSpec spec = cs.modelFor("calibrated_stop");
     spec.setParam("muscle.active.stretch_gain", 5, {"assumed", "test"});
     const Balance b = runBalance(spec, cs, nullptr, 0.19, true);
     std::printf("largest muscle excitation %.3f\n", b.max_excitation);
@@ -290,7 +296,8 @@ TEST(DejagerModel, EnergyBalanceFrontalWithTheStretchReflex) {
     EXPECT_GT(std::abs(b.w_muscle), 0.1);
 }
 
-// The vestibular drive on (model/muscle_hill.h): variant calibrated with a
+// The vestibular drive on (model/muscle_hill.h): variant calibrated_stop
+// (reflex step 0.69, as the stretch reflex's test) with a
 // drive of 0.05 per g of the head's sensed acceleration (13 ms, 4 stages)
 // on top of its reflex step, 0-190 ms. Like the stretch reflex it changes
 // only the activations (with 6 chain states beside the 30 activations), so
@@ -300,7 +307,7 @@ TEST(DejagerModel, EnergyBalanceFrontalWithTheStretchReflex) {
 // law (tests/model/test_vestibular_drive checks the law).
 TEST(DejagerModel, EnergyBalanceFrontalWithTheVestibularDrive) {
     const CaseSpec cs = frontal();
-    ModelSpec spec = cs.modelFor("calibrated");
+    ModelSpec spec = cs.modelFor("calibrated_stop");
     spec.setParam("muscle.active.vestibular_gain", 0.05 / 9.80665, {"assumed", "test"});
     const Balance b = runBalance(spec, cs, nullptr, 0.19, true);
     std::printf("largest muscle excitation %.3f, drift %.3g J, muscle work %.3g J\n", b.max_excitation, b.drift,
