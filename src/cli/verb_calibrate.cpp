@@ -41,8 +41,9 @@ void addCalibrateVerb(CLI::App& app) {
     auto out = std::make_shared<std::string>();
     auto name = std::make_shared<std::string>();
     auto quick = std::make_shared<bool>(false);
-    auto cma = std::make_shared<int>(12);
-    auto polish = std::make_shared<int>(60);
+    constexpr int kDefaultCma = 12, kDefaultPolish = 60;
+    auto cma = std::make_shared<int>(kDefaultCma);
+    auto polish = std::make_shared<int>(kDefaultPolish);
     auto jobs = std::make_shared<int>(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())));
     cmd->add_option("CASE_DIR", *dirs, "case folders fitted together")->required();
     cmd->add_option("--runs", *runs,
@@ -103,6 +104,9 @@ void addCalibrateVerb(CLI::App& app) {
         o.cma_iterations = *quick ? 4 : *cma;
         o.polish_evals = *quick ? 25 : *polish;
         if (*quick) o.command += " --quick";
+        // The budgets change the result: a set's command must reproduce it.
+        if (!*quick && *cma != kDefaultCma) o.command += fmt::format(" --cma-iterations {}", *cma);
+        if (!*quick && *polish != kDefaultPolish) o.command += fmt::format(" --polish-evals {}", *polish);
         o.jobs = *jobs;
         o.start_file = *start;
         o.only_free = *only;

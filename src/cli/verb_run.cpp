@@ -17,6 +17,7 @@
 #include "pipeline/baseline.h"
 #include "pipeline/run_case.h"
 #include "pipeline/verdict.h"
+#include "report/report_util.h"
 #include "diagnose/diagnose.h"
 #include "io/atomic_file.h"
 #include "report/report.h"
@@ -68,11 +69,14 @@ int printVerdicts(const std::vector<CaseResult>& results, const RunSummary& s) {
     std::cerr << "neckval run: verdicts (gating checks must pass; calibration targets are met by construction)\n";
     for (const auto& f : s.failed_cases) std::cerr << fmt::format("  {:<24} FAILED to load\n", f.dir);
     for (const auto& r : results)
-        for (const auto& v : r.variants) {
+        for (const VariantResult* vp : report_detail::variantsDefaultFirst(r)) {  // as the pages list them
+            const VariantResult& v = *vp;
             const Verdict d = calcVerdict(r, v);
             failing += d.status == "fail";
-            std::cerr << fmt::format("  {:<24} {:<20} {:<20} {}\n", r.spec.id, v.variant.empty() ? "default" : v.variant,
-                                     describeVerdictStatus(d.status), d.why);
+            const std::string name = v.variant.empty()                                    ? "default"
+                                     : report_detail::isDefaultVariant(r.spec, v.variant) ? v.variant + " (default)"
+                                                                                          : v.variant;
+            std::cerr << fmt::format("  {:<24} {:<30} {:<20} {}\n", r.spec.id, name, describeVerdictStatus(d.status), d.why);
         }
     return failing;
 }

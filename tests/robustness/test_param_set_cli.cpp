@@ -74,4 +74,37 @@ TEST(ParamSetCli, ParamsChangesTheResultAndTheReportSaysWhichSet) {
     EXPECT_NE(readText(tree.root() / "b" / "biosid-lateral-hnp" / "index.html").find("Parameter set <code>models/p.toml</code>"), std::string::npos);
 }
 
+// A set's command line reproduces it: the search budgets change the result,
+// so a non-default --cma-iterations or --polish-evals is recorded (it was
+// not, until stop 25: params/nbdl-frontal-t1stop.toml's fit used 16 and 200).
+TEST(ParamSetCli, TheRecordedCommandCarriesTheSearchBudgets) {
+    ScratchTree tree("param_set_cli_command");
+    tree.addCase("biosid-lateral-hnp");
+    const CliResult r = runNeckval({"calibrate", "cases/biosid-lateral-hnp", "--variant", "sim2", "--cma-iterations", "1",
+                                    "--polish-evals", "3", "-j", "1", "--out", "p.toml"},
+                                   tree.root());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const neckval::ParamSet ps = neckval::readParamSet((tree.root() / "p.toml").string());
+    EXPECT_NE(ps.command.find(" --cma-iterations 1"), std::string::npos) << ps.command;
+    EXPECT_NE(ps.command.find(" --polish-evals 3"), std::string::npos) << ps.command;
+    EXPECT_NE(ps.command.find(" --variant sim2"), std::string::npos) << ps.command;
+}
+
+// The run's terminal summary marks the default variant and lists it first,
+// as the pages do (report_util.h variantsDefaultFirst).
+TEST(RunCli, TheTerminalSummaryMarksTheDefaultVariantFirst) {
+    ScratchTree tree("run_cli_default");
+    tree.addCase("biosid-lateral-hnp");  // default_variant = "sim2"
+    const CliResult r = runNeckval({"run", "cases/biosid-lateral-hnp", "-j", "1", "--out", "r"}, tree.root());
+    ASSERT_EQ(r.code, 0) << r.err;
+    const size_t at = r.err.find("verdicts (gating");  // the summary, after the progress lines
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string summary = r.err.substr(at);
+    const size_t def = summary.find("sim2 (default)"), other = summary.find(" sim1 ");
+    ASSERT_NE(def, std::string::npos) << r.err;
+    ASSERT_NE(other, std::string::npos) << r.err;
+    EXPECT_LT(def, other) << summary;
+    EXPECT_EQ(r.err.find("sim1 (default)"), std::string::npos) << r.err;
+}
+
 }  // namespace
