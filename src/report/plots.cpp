@@ -147,7 +147,7 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
     const std::string datRel = "'" + base + ".dat'";
     std::ostringstream gp;
     gp << "set datafile commentschars '#'\n"
-       << "set grid lc rgb '#dddddd'\nset key outside below horizontal maxcols 3 font ',8' samplen 2\n"
+       << "set grid lc rgb '#dddddd'\nset key outside below horizontal maxcols 3 font ',8' samplen 3.5\n"
        << "set xlabel 'time [ms]'\nset ylabel \"" << gnuplotEscape(ylabel) << "\" noenhanced\n";
     {
         // A constant curve (e.g. a locked joint's zero) gives gnuplot an
@@ -249,8 +249,11 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
     for (size_t l = 0; l < extras.thin.size(); ++l)
         plot << datRel << " index " << thinIdx + static_cast<int>(l) << " using 1:2 with lines lw 1 lc rgb '#9e9e9e' title \""
              << (l == 0 ? gnuplotEscape(extras.thin_label) : std::string()) << "\" noenhanced, ";
-    const char* colours[] = {"#1565c0", "#ef6c00", "#6a1b9a", "#00838f", "#ad1457", "#558b2f",
-                             "#4e342e", "#283593", "#f9a825", "#37474f"};
+    // Ten hues told apart at a glance (the "Tableau 10" qualitative set):
+    // the earlier set had three blues and a blue-grey, which 14 NBDL
+    // variants on one plot made indistinguishable.
+    const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                             "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
     // The reference first, so the simulated curves are drawn over it (a noisy
     // reference drawn last hid the fits beneath it).
     if (ref_t)
@@ -259,7 +262,7 @@ void plotChannel(const std::string& dir, const std::string& base, const std::str
     // Many curves (a parameter study): ten colours, then a new dash pattern.
     for (size_t c = 0; c < curves.size(); ++c)
         plot << (c ? ", " : "") << datRel << " index 0 using 1:" << c + 2 << " with lines lw "
-             << (curves.size() == 1 ? 2 : 1.5) << " dt " << 1 + (c / 10) % 5 << " lc rgb '" << colours[c % 10]
+             << (curves.size() == 1 || (c == 0 && extras.emphasise_first) ? 2.5 : 1.5) << " dt " << 1 + (c / 10) % 5 << " lc rgb '" << colours[c % 10]
              << "' title \"" << gnuplotEscape(curves[c].first) << "\" noenhanced";
     // Make sure the overlays are inside the view.
     submitPlotScript(dir, base, gp.str() + plot.str());

@@ -174,17 +174,29 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
         for (const auto& ch : cs.channels) {
             std::vector<std::pair<std::string, std::vector<double>>> curves;
             const std::vector<double>* t = nullptr;
+            bool firstIsDefault = false;
             for (const VariantResult* vp : variantsDefaultFirst(r)) {  // the default first: the first colour, marked
                 const VariantResult& v = *vp;
                 if (!v.ok) continue;
                 std::vector<double> y;
                 for (double x : v.series.get(ch.name).values) y.push_back(toDisplay(x, ch.unit));
+                if (curves.empty()) firstIsDefault = isDefaultVariant(cs, v.variant);
                 curves.push_back({safeName(v.variant) + (isDefaultVariant(cs, v.variant) ? " (default)" : ""), y});
                 t = &v.series.t;
             }
             if (!t) continue;
+            // The variants against the data: the reference, where the case has one for this channel.
+            std::vector<double> rt, ry;
+            const bool withRef = ch.compare && r.has_reference && r.reference.has(ch.name);
+            if (withRef) {
+                rt = r.reference.time();
+                for (double x : r.reference.column(ch.name).values) ry.push_back(toDisplay(x, ch.unit));
+            }
+            PlotExtras extras;
+            extras.emphasise_first = firstIsDefault;
             plotChannel(ad.string(), ch.name, cs.id + ": " + ch.name + ", all variants",
-                        ch.name + " [" + ch.unit + "]", *t, curves, nullptr, nullptr, "", {});
+                        ch.name + " [" + ch.unit + "]", *t, curves, withRef ? &rt : nullptr, withRef ? &ry : nullptr,
+                        cs.reference.label, {}, extras);
             files.plots.push_back((fs::path(cs.id) / "all-variants" / (ch.name + ".png")).string());
         }
         batch.draw();

@@ -40,6 +40,8 @@ struct PlotExtras {
     double interval_t0 = 0, interval_t1 = 0;  // none when equal
     std::vector<PlotBand> iso_corridors;      // outer, then inner
     std::string score_label;
+    // The first curve drawn heavier (the all-variants plots: the default).
+    bool emphasise_first = false;
 };
 
 // The pictures' size in pixels; pages show them at this size (no scaling,
