@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdlib>
 #include <ctime>
@@ -206,6 +207,13 @@ double peakOf(const Series& sr, const std::string& channel, const std::string& u
     return NAN;
 }
 
+// A variant name a narrow table header may wrap after each underscore.
+std::string breakable(const std::string& name) {
+    std::string out;
+    for (char ch : esc(name)) out += ch == '_' ? std::string("_<wbr>") : std::string(1, ch);
+    return out;
+}
+
 // Cases of one series (NBDL frontal 8, 12, 15 g) side by side: per severity
 // and compared channel the R of each variant beside the human ceiling, and
 // the peaks of the series' channels against the measured runs' range.
@@ -223,12 +231,40 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
         std::stable_sort(cases.begin(), cases.end(), [](const CaseResult* a, const CaseResult* b) {
             return std::atof(a->spec.severity.c_str()) < std::atof(b->spec.severity.c_str());
         });
+        // The columns: the variants run at two severities or more (those the
+        // series compares); a variant of one severity only is named below the
+        // heading and shown on its case page (14 columns made the table
+        // wider than the page).
+        std::vector<std::string> all;
+        std::map<std::string, std::vector<std::string>> onlyAt;  // variant -> its one severity
         for (const CaseResult* c : cases)
             for (const auto& v : c->variants)
-                if (std::find(variants.begin(), variants.end(), safeName(v.variant)) == variants.end())
-                    variants.push_back(safeName(v.variant));
-        h << "<h2>Severity series: " << esc(name) << "</h2>\n<table><tr><th>severity</th><th>channel</th>";
-        for (const auto& vn : variants) h << "<th>R: " << esc(vn) << "</th>";
+                if (std::find(all.begin(), all.end(), safeName(v.variant)) == all.end()) all.push_back(safeName(v.variant));
+        for (const auto& vn : all) {
+            std::vector<std::string> at;
+            for (const CaseResult* c : cases)
+                for (const auto& v : c->variants)
+                    if (safeName(v.variant) == vn) at.push_back(c->spec.severity);
+            if (at.size() > 1 || cases.size() == 1)
+                variants.push_back(vn);
+            else
+                onlyAt[at.front()].push_back(vn);
+        }
+        h << "<h2>Severity series: " << esc(name) << "</h2>\n";
+        if (!onlyAt.empty()) {
+            h << "<p><small>Variants run at one severity only, on that case's page:";
+            std::string sep = " ";
+            for (const CaseResult* c : cases) {
+                const auto it = onlyAt.find(c->spec.severity);
+                if (it == onlyAt.end()) continue;
+                h << sep << esc(c->spec.severity) << ": ";
+                for (size_t k = 0; k < it->second.size(); ++k) h << (k ? ", " : "") << "<code>" << esc(it->second[k]) << "</code>";
+                sep = "; ";
+            }
+            h << ".</small></p>\n";
+        }
+        h << "<table><tr><th>severity</th><th>channel</th>";
+        for (const auto& vn : variants) h << "<th>R: " << breakable(vn) << "</th>";
         h << "<th>human ceiling R <small>(each run vs the others' mean: mean, range)</small></th></tr>\n";
         for (const CaseResult* c : cases) {
             const std::string link = "<a href=\"" + esc(c->spec.id) + "/index.html\">" + esc(c->spec.severity) + "</a>";
@@ -250,11 +286,11 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                                            defaultMark(c->spec, v.variant, " ");
                     h << "<td>" << cell << "</td>";
                 }
-                h << "<td>" << runRange(c->ceiling, ch.name) << "</td></tr>\n";
+                h << "<td class=\"nowrap\">" << runRange(c->ceiling, ch.name) << "</td></tr>\n";
             }
         }
         h << "</table>\n<table><tr><th>severity</th><th>peak</th>";
-        for (const auto& vn : variants) h << "<th>" << esc(vn) << "</th>";
+        for (const auto& vn : variants) h << "<th>" << breakable(vn) << "</th>";
         h << "<th>measured runs' peaks (lowest to highest)</th></tr>\n<tr><td colspan=\"99\"><small>peak: the value of "
              "largest magnitude in the scoring interval, sign kept; green inside the runs' range, red outside</small></td></tr>\n";
         for (const CaseResult* c : cases)
@@ -281,7 +317,8 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
                         }
                     h << "<td>" << cell << "</td>";
                 }
-                h << "<td>" << (n ? fmt::format("{:.4g} to {:.4g}, {} runs", lo, hi, n) : std::string("no runs (blind)")) << "</td></tr>\n";
+                h << "<td class=\"nowrap\">" << (n ? fmt::format("{:.4g} to {:.4g}, {} runs", lo, hi, n) : std::string("no runs (blind)"))
+                  << "</td></tr>\n";
             }
         h << "</table>\n";
     }

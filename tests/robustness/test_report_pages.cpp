@@ -126,4 +126,34 @@ TEST(ReportPages, DefaultVariantIsMarkedListedFirstAndInResultJson) {
     fs::remove_all(out);
 }
 
+// The index's severity-series table has a column per variant run at two
+// severities or more; a variant of one severity only is named above it
+// (15 such columns made the NBDL table wider than the page). Two copies of
+// BioSID's run stand in for two severities; the second lacks sim3.
+TEST(ReportPages, SeriesTableColumnsAreTheVariantsOfTwoSeveritiesOrMore) {
+    const fs::path out = fs::temp_directory_path() / ("neckval-report-series-" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    fs::create_directories(out);
+    const neckval::CaseSpec cs = neckval::loadCase((kSourceDir / "cases" / "biosid-lateral-hnp").string());
+    std::vector<neckval::CaseResult> results = neckval::runCases({{cs, {"sim1", "sim2", "sim3"}}}, 2);
+    ASSERT_EQ(results.size(), 1u);
+    neckval::CaseResult low = results.front(), high = results.front();
+    low.spec.series = high.spec.series = "test series";
+    low.spec.severity = "1 g", high.spec.severity = "2 g";
+    high.spec.id = "biosid-high";
+    high.variants.erase(high.variants.begin() + 2);  // sim3 at 1 g only
+    ASSERT_EQ(high.variants.back().variant, "sim2");
+    neckval::RunSummary s;
+    s.cases = {&low, &high};
+    neckval::writeIndexHtml(s, out.string());
+    const std::string index = readText(out / "index.html");
+    const std::string table = from(index, "<h2>Severity series: test series</h2>", "</table>");
+    ASSERT_FALSE(table.empty());
+    EXPECT_NE(table.find("<th>R: sim1</th>"), std::string::npos) << table;
+    EXPECT_NE(table.find("<th>R: sim2</th>"), std::string::npos) << table;
+    EXPECT_EQ(table.find("<th>R: sim3</th>"), std::string::npos) << table;
+    EXPECT_NE(table.find("one severity only, on that case's page: 1 g: <code>sim3</code>."), std::string::npos) << table;
+    fs::remove_all(out);
+}
+
 }  // namespace
