@@ -439,7 +439,9 @@ void writeInjuryTable(std::ostringstream& h, const CaseResult& r) {
     h << "<li>Not validation: no requirement reads these numbers. Signs SAE J211 upper neck: the load the neck applies "
          "to the head in head axes (x forward, y right, z down); tension, compression and shear are forces, flexion "
          "(M<sub>y</sub> &gt; 0) and extension moments about the occipital condyles"
-      << (is.nij.empty() ? "" : fmt::format(" (the moment is taken {:g} mm from them)", is.condyle_offset * 1e3))
+      // An offset of 0 says nothing the sentence does not: "taken 0 mm from them" read as a defect.
+      << (is.nij.empty() || is.condyle_offset == 0.0 ? ""
+                                                     : fmt::format(" (the moment is taken {:g} mm from them)", is.condyle_offset * 1e3))
       << ". HIC from the resultant head cg acceleration in g over the whole run (windows at most 15 and 36 ms).</li>";
     if (first->injury.has_nij)
         h << "<li>N<sub>ij</sub> intercepts: " << esc(first->injury.intercept_set) << ". " << esc(is.nij_label) << "</li>";

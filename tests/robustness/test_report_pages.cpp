@@ -156,4 +156,32 @@ TEST(ReportPages, SeriesTableColumnsAreTheVariantsOfTwoSeveritiesOrMore) {
     fs::remove_all(out);
 }
 
+// The injury notes name the condyle offset only when there is one ("the
+// moment is taken 0 mm from them" read as a defect on every case, all of
+// which take the moment about the condyles themselves).
+TEST(ReportPages, InjuryNotesNameACondyleOffsetOnlyWhenThereIsOne) {
+    const fs::path out = fs::temp_directory_path() / ("neckval-report-injury-" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    const neckval::CaseSpec cs = neckval::loadCase((kSourceDir / "cases" / "biosid-lateral-hnp").string());
+    std::vector<neckval::CaseResult> results = neckval::runCases({{cs, {"sim2"}}}, 1);
+    ASSERT_EQ(results.size(), 1u);
+    neckval::CaseResult r = results.front();
+    ASSERT_TRUE(r.spec.injury.present);
+    r.spec.injury.nij = "hybrid3-50m-inposition";  // the clause belongs to the Nij moment
+    for (const double offset : {0.0, 0.018}) {
+        SCOPED_TRACE(offset);
+        r.spec.injury.condyle_offset = offset;
+        fs::remove_all(out);
+        neckval::RunSummary s;
+        s.jobs = 1;
+        neckval::writeReport({r}, out.string(), s);
+        const std::string notes = from(readText(out / "biosid-lateral-hnp" / "index.html"), "<li>Not validation", "</li>");
+        ASSERT_FALSE(notes.empty());
+        EXPECT_NE(notes.find("about the occipital condyles"), std::string::npos) << notes;
+        EXPECT_EQ(notes.find("taken 0 mm"), std::string::npos) << notes;
+        EXPECT_EQ(notes.find("taken 18 mm from them") != std::string::npos, offset > 0) << notes;
+    }
+    fs::remove_all(out);
+}
+
 }  // namespace
