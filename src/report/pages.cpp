@@ -422,13 +422,14 @@ void writeInjuryTable(std::ostringstream& h, const CaseResult& r) {
             h << "<td>" << num(io.hic15.hic, "{:.3g}") << "<br><small class=\"nowrap\">" << num(io.hic15.t1 * 1e3, "{:.1f}") << "-"
               << num(io.hic15.t2 * 1e3, "{:.1f}") << "</small></td><td>" << num(io.hic36.hic, "{:.3g}") << "<br><small class=\"nowrap\">"
               << num(io.hic36.t1 * 1e3, "{:.1f}") << "-" << num(io.hic36.t2 * 1e3, "{:.1f}") << "</small></td><td>"
-              << num(io.head_accel_peak_g, "{:.3g}") << " <small>at " << num(io.head_accel_peak_time * 1e3, "{:.1f}")
+              << num(io.head_accel_peak_g, "{:.1f}") << " <small>at " << num(io.head_accel_peak_time * 1e3, "{:.1f}")
               << "</small></td>";
         for (const auto& p : io.neck)  // a maximum on the last sample is the run's end, not a peak
-            if (p.value < 0.01)        // below 0.01 N (N m): the load never takes this sense
+            if (p.value < 0.05)        // rounds to 0.0 N (N m): the load never takes this sense
                 h << "<td>&asymp; 0</td>";
             else
-                h << "<td>" << num(p.value, "{:.4g}") << "<br><small>" << num(p.time * 1e3, "{:.1f}")
+                // One decimal in N and N m: {:.4g} printed 416.4 beside 322 and 5.584 in one column.
+                h << "<td>" << num(p.value, "{:.1f}") << "<br><small>" << num(p.time * 1e3, "{:.1f}")
                   << (p.at_end ? " (end of run)" : "") << "</small></td>";
         if (io.has_nij)
             h << "<td>" << num(io.nij_max, "{:.3f}") << "<br><small>" << esc(io.nij_mode) << ", "
