@@ -73,10 +73,8 @@ int printVerdicts(const std::vector<CaseResult>& results, const RunSummary& s) {
             const VariantResult& v = *vp;
             const Verdict d = calcVerdict(r, v);
             failing += d.status == "fail";
-            const std::string name = v.variant.empty()                                    ? "default"
-                                     : report_detail::isDefaultVariant(r.spec, v.variant) ? v.variant + " (default)"
-                                                                                          : v.variant;
-            std::cerr << fmt::format("  {:<24} {:<30} {:<20} {}\n", r.spec.id, name, describeVerdictStatus(d.status), d.why);
+            std::cerr << fmt::format("  {:<24} {:<30} {:<20} {}\n", r.spec.id, report_detail::variantLabel(r.spec, v.variant),
+                                     describeVerdictStatus(d.status), d.why);
         }
     return failing;
 }

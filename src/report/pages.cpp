@@ -54,8 +54,8 @@ std::string badge(const std::string& kind) {
     return "<span class=\"prov prov-" + esc(kind) + "\">" + esc(kind) + "</span>";
 }
 
-std::string safeName(const std::string& s) { return s.empty() ? "default" : s; }
 using report_detail::isDefaultVariant;
+using report_detail::safeName;
 using report_detail::variantsDefaultFirst;
 
 // Beside the name (or a number) of the case's default variant ([case]
@@ -235,20 +235,20 @@ void writeSeriesSummary(std::ostringstream& h, const RunSummary& s) {
         // series compares); a variant of one severity only is named below the
         // heading and shown on its case page (14 columns made the table
         // wider than the page).
-        std::vector<std::string> all;
-        std::map<std::string, std::vector<std::string>> onlyAt;  // variant -> its one severity
+        std::vector<std::string> all;                            // first-seen order
+        std::map<std::string, std::vector<std::string>> at;      // variant -> its severities
+        std::map<std::string, std::vector<std::string>> onlyAt;  // severity -> its one-severity variants
         for (const CaseResult* c : cases)
-            for (const auto& v : c->variants)
-                if (std::find(all.begin(), all.end(), safeName(v.variant)) == all.end()) all.push_back(safeName(v.variant));
+            for (const auto& v : c->variants) {
+                auto& sev = at[safeName(v.variant)];
+                if (sev.empty()) all.push_back(safeName(v.variant));
+                sev.push_back(c->spec.severity);
+            }
         for (const auto& vn : all) {
-            std::vector<std::string> at;
-            for (const CaseResult* c : cases)
-                for (const auto& v : c->variants)
-                    if (safeName(v.variant) == vn) at.push_back(c->spec.severity);
-            if (at.size() > 1 || cases.size() == 1)
+            if (at[vn].size() > 1 || cases.size() == 1)
                 variants.push_back(vn);
             else
-                onlyAt[at.front()].push_back(vn);
+                onlyAt[at[vn].front()].push_back(vn);
         }
         h << "<h2>Severity series: " << esc(name) << "</h2>\n";
         if (!onlyAt.empty()) {

@@ -181,7 +181,7 @@ CaseReportFiles writeCaseReport(const CaseResult& r, const std::string& dir, int
                 std::vector<double> y;
                 for (double x : v.series.get(ch.name).values) y.push_back(toDisplay(x, ch.unit));
                 if (curves.empty()) firstIsDefault = isDefaultVariant(cs, v.variant);
-                curves.push_back({safeName(v.variant) + (isDefaultVariant(cs, v.variant) ? " (default)" : ""), y});
+                curves.push_back({variantLabel(cs, v.variant), y});
                 t = &v.series.t;
             }
             if (!t) continue;

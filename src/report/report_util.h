@@ -39,6 +39,12 @@ inline bool isDefaultVariant(const CaseSpec& cs, const std::string& variant) {
     return !cs.default_variant.empty() && variant == cs.default_variant;
 }
 
+// A variant's name as plain text (terminal summary, plot legends), the
+// default marked as the pages mark it.
+inline std::string variantLabel(const CaseSpec& cs, const std::string& variant) {
+    return safeName(variant) + (isDefaultVariant(cs, variant) ? " (default)" : "");
+}
+
 // The order the pages and the all-variants plots list a case's variants in:
 // the default first, then the others in the run's order (case.toml's
 // variants sorted by name, as the TOML reader's tables are, or the order

@@ -131,6 +131,13 @@ TEST(NbdlHeadRotationStop, LagReproducedAt12gNeverFitted) { expectLagReproduced(
 // against 105 ms; the lag is not the stop's doing) and pushes back with
 // more than 5 N m (20.8 N m at 168 ms; the head weight's moment about the
 // condyles at rest is 1.08 N m: a real contact, not a graze).
+// The stop's first closing: its moment and time (INFINITY: never closes).
+Peak firstClosing(const Series& s) {
+    const auto& m = s.get("chin_chest_moment").values;
+    for (size_t k = 0; k < s.t.size(); ++k)
+        if (m[k] > 1e-3) return {m[k], s.t[k]};  // 1 mN m: above round-off
+    return {0, INFINITY};
+}
 TEST(NbdlHeadRotationStop, PeakInsideTheRunsAt15gAndTheStopCarriesIt) {
     const std::string c = "nbdl-frontal-15g";
     const auto [lo, hi] = runPeakRange(c);
@@ -138,12 +145,9 @@ TEST(NbdlHeadRotationStop, PeakInsideTheRunsAt15gAndTheStopCarriesIt) {
     EXPECT_GT(p, lo) << p / kDeg << " deg";
     EXPECT_LT(p, hi) << p / kDeg << " deg";
     const Series& s = lagRun(c, "calibrated_stop").model;
-    const auto& m = s.get("chin_chest_moment").values;
-    double closing = INFINITY;
-    for (size_t k = 0; k < s.t.size(); ++k)
-        if (m[k] > 1e-3 && s.t[k] < closing) closing = s.t[k];  // 1 mN m: above the output's round-off
+    const double closing = firstClosing(s).time;
     EXPECT_GT(closing, modelPeak(c, "head_lag", "calibrated_stop").time + 30 * kMs) << closing / kMs << " ms";
-    EXPECT_GT(peakOf(s.t, m).value, 5.0);
+    EXPECT_GT(peakOf(s.t, s.get("chin_chest_moment").values).value, 5.0);
 }
 
 // CONFLICT with the criterion, documented: at 12 g the 15 g-fitted
@@ -212,12 +216,6 @@ TEST(NbdlTurningT1, PeakInsideTheRunsAtBothSeverities) {
 // 12 g peak is the mid-range neck's on the turning base, ended by the
 // limit. Bounds: closing within 15 ms before the 12 g peak, under 10 N m
 // there (a touch: the 15 g contact is 12x that).
-Peak firstClosing(const Series& s) {
-    const auto& m = s.get("chin_chest_moment").values;
-    for (size_t k = 0; k < s.t.size(); ++k)
-        if (m[k] > 1e-3) return {m[k], s.t[k]};  // 1 mN m: above round-off
-    return {0, INFINITY};
-}
 TEST(NbdlTurningT1, TheStopCarriesThe15gPeakAndEndsThe12g) {
     const Series& s15 = lagRun("nbdl-frontal-15g", "calibrated").model;
     EXPECT_GT(firstClosing(s15).time, modelPeak("nbdl-frontal-15g", "head_lag", "calibrated").time + 30 * kMs);
